@@ -1,0 +1,108 @@
+"""The contract between the run pipeline and an analysis.
+
+An analysis is a function ``run(case, ctx) -> AnalysisResult``.  It computes; it never writes
+files.  Plotting lives in a separate function ``plot(result, case) -> list[Figure]`` so the
+computation can run headless in sweeps.  The pipeline (``railcli.output.writer``) turns the
+result into CSV files, plot files and ``run.json``.
+"""
+
+from __future__ import annotations
+
+from collections.abc import Callable, Sequence
+from dataclasses import dataclass, field
+from pathlib import Path
+from typing import TYPE_CHECKING, Any
+
+import numpy as np
+
+if TYPE_CHECKING:  # pragma: no cover
+    from matplotlib.figure import Figure as MplFigure
+
+    from railcli.case.schema import Case
+
+Scalar = float | int | str | bool | None
+
+
+class SolverError(RuntimeError):
+    """A solver did not converge or cannot produce a trustworthy number (exit code 1)."""
+
+
+@dataclass
+class Table:
+    """A CSV table: ``name`` is the file stem, columns carry their unit in the name."""
+
+    name: str
+    columns: dict[str, Sequence[Any] | np.ndarray]
+
+    def __post_init__(self) -> None:
+        lengths = {k: len(v) for k, v in self.columns.items()}
+        if len(set(lengths.values())) > 1:
+            raise ValueError(f"table {self.name!r}: columns of unequal length {lengths}")
+
+    @property
+    def n_rows(self) -> int:
+        return len(next(iter(self.columns.values()))) if self.columns else 0
+
+
+@dataclass
+class Figure:
+    """A plot to write: ``name`` is the file stem; ``data`` names the CSV table it shows."""
+
+    name: str
+    figure: MplFigure
+    data: str
+
+
+@dataclass
+class AnalysisResult:
+    """Everything an analysis produced, in SI units (unit suffix in every name)."""
+
+    analysis: str
+    scalars: dict[str, Scalar] = field(default_factory=dict)
+    tables: list[Table] = field(default_factory=list)
+    warnings: list[str] = field(default_factory=list)
+    #: thesis equation numbers the run relied on, e.g. "3.15", "C-62"
+    equations: list[str] = field(default_factory=list)
+    #: keys of ``railcli.citations.CITATIONS``
+    citations: list[str] = field(default_factory=list)
+    #: solver settings and iteration counts worth recording in provenance
+    solver: dict[str, Any] = field(default_factory=dict)
+    #: input files read (profiles, ...) whose sha256 goes into provenance
+    inputs: list[Path] = field(default_factory=list)
+    #: free-form objects the plot function may need (not written)
+    extra: dict[str, Any] = field(default_factory=dict)
+
+    def table(self, name: str) -> Table:
+        for t in self.tables:
+            if t.name == name:
+                return t
+        raise KeyError(name)
+
+
+@dataclass
+class RunContext:
+    """What an analysis may know about the run it is part of."""
+
+    case_path: Path | None = None
+    quiet: bool = False
+    #: the command that started the run (recorded in provenance)
+    command_line: list[str] | None = None
+    #: called with (message) for progress lines; a no-op by default
+    log: Callable[[str], None] = lambda msg: None
+
+
+RunFn = Callable[["Case", RunContext], AnalysisResult]
+PlotFn = Callable[[AnalysisResult, "Case"], list[Figure]]
+#: evaluate many cases at once and return their scalar results (vectorized sweeps)
+BatchFn = Callable[[Sequence["Case"]], list[dict[str, Scalar]]]
+
+
+@dataclass(frozen=True)
+class AnalysisSpec:
+    """One registered analysis."""
+
+    name: str
+    description: str
+    run: RunFn
+    plot: PlotFn | None = None
+    run_batch: BatchFn | None = None

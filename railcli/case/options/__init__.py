@@ -1,0 +1,1 @@
+"""Per-analysis option tables (``[analysis.<name>]``), one module per analysis."""

@@ -1,0 +1,443 @@
+"""The case-file schema: one pydantic model per TOML table.
+
+Names follow the thesis nomenclature; every field states its unit and thesis symbol.  Inside
+railcli everything is SI; the only non-SI inputs are curvature in degrees (100 ft chord) and a
+rail inclination that may be written as ``"1:40"``, both converted here, once.
+"""
+
+from __future__ import annotations
+
+import math
+from typing import Annotated, Any, Literal
+
+from pydantic import BeforeValidator, Field, field_validator, model_validator
+
+from railcli.case.base import Section
+from railcli.case.options.curving import (
+    LinearCurvingOptions,
+    NonlinearCurvingOptions,
+    TradeoffOptions,
+)
+from railcli.case.options.eigen import EigenOptions
+from railcli.case.options.wheelrail import ContactGeometryOptions, CreepOptions
+from railcli.model.suspension import InfeasibleSuspension, Primary, resolve_primary
+
+AnalysisName = Literal[
+    "eigen", "linear_curving", "nonlinear_curving", "tradeoff", "contact_geometry", "creep"
+]
+TruckType = Literal["C", "R", "US", "UW", "CD", "USD"]
+CreepLaw = Literal["vermeulen_johnson", "shen_hedrick_elkins", "polach", "fastsim"]
+
+G_ACC = 9.81  #: gravitational acceleration, m/s²
+FOOT = 0.3048  #: m
+
+
+def degree_of_curve_to_radius(D_deg: float) -> float:
+    """US railroad degree of curve (100 ft chord): R = 50 ft / sin(D/2), in metres."""
+    return 50.0 * FOOT / math.sin(math.radians(D_deg) / 2.0)
+
+
+def radius_to_degree_of_curve(R: float) -> float:
+    """Inverse of :func:`degree_of_curve_to_radius`."""
+    return math.degrees(2.0 * math.asin(50.0 * FOOT / R))
+
+
+def _as_list(v: Any) -> Any:
+    return [v] if isinstance(v, str) else v
+
+
+def _slope(v: Any) -> Any:
+    """Accept a rail inclination as a slope (0.025) or as '1:40'."""
+    if isinstance(v, str):
+        parts = v.replace(" ", "").split(":")
+        if len(parts) != 2:
+            raise ValueError(f"expected a slope such as 0.025 or '1:40', got {v!r}")
+        try:
+            num, den = float(parts[0]), float(parts[1])
+        except ValueError:
+            raise ValueError(f"expected a slope such as 0.025 or '1:40', got {v!r}") from None
+        if den <= 0:
+            raise ValueError(f"the denominator of {v!r} must be positive")
+        return num / den
+    return v
+
+
+Pos = Annotated[float, Field(gt=0)]
+NonNeg = Annotated[float, Field(ge=0)]
+
+
+def _f(default: Any, desc: str, **kw: Any) -> Any:
+    return Field(default, description=desc, **kw)
+
+
+class CaseMeta(Section):
+    """``[case]``."""
+
+    name: str = Field(
+        ...,
+        pattern=r"^[A-Za-z0-9][A-Za-z0-9_.-]*$",
+        max_length=120,
+        description="case name; the output directory OUT/<name>/",
+    )
+    description: str = _f("", "free text")
+    analysis: Annotated[list[AnalysisName], BeforeValidator(_as_list)] = Field(
+        ..., min_length=1, description="analyses to run, in order"
+    )
+    extends: str | None = _f(None, "base case file, path relative to this file")
+
+
+class Vehicle(Section):
+    """``[vehicle]``: Appendix E plus what the analyses need and Appendix E omits."""
+
+    a: Pos = _f(..., "half of wheelset contact distance (half gauge), m; a")
+    b: Pos = _f(..., "half of truck wheelbase, m; b")
+    d_p: Pos = _f(..., "half lateral spacing of primary longitudinal springs, m; d_p")
+    d_s: Pos = _f(..., "half lateral spacing of secondary vertical springs, m; d_s")
+    h_cs: float = _f(..., "secondary suspension to carbody c.g., m; h_cs")
+    h_ts: float = _f(..., "truck c.g. to secondary suspension, m; h_ts")
+    h_tp: float = _f(..., "truck c.g. above axle centre, m; h_tp")
+    h_cg: Pos = _f(..., "rail top to carbody c.g., m; h_cg")
+    l_s: Pos = _f(..., "half of truck centre spacing, m; l_s")
+    l_e: float = _f(0.0, "longitudinal offset of the carbody c.g. from mid-car, m; l_e")
+    M_c: Pos = _f(..., "carbody mass, kg; M_c")
+    M_t: Pos = _f(..., "truck frame mass, kg; M_t")
+    M_w: Pos = _f(..., "wheelset mass, kg; M_w")
+    I_cx: Pos = _f(..., "carbody roll inertia, kg·m²; I_cx")
+    I_cy: Pos = _f(..., "carbody pitch inertia, kg·m²; I_cy")
+    I_cz: Pos = _f(..., "carbody yaw inertia, kg·m²; I_cz")
+    I_tx: Pos = _f(..., "truck frame roll inertia, kg·m²; I_tx")
+    I_ty: Pos = _f(..., "truck frame pitch inertia, kg·m²; I_ty")
+    I_tz: Pos = _f(..., "truck frame yaw inertia, kg·m²; I_tz")
+    I_wx: Pos = _f(..., "wheelset roll inertia, kg·m²; I_wx")
+    I_wy: Pos = _f(..., "wheelset spin (pitch) inertia, kg·m²; I_wy")
+    I_wz: Pos = _f(..., "wheelset yaw inertia, kg·m²; I_wz")
+    K_pz: Pos = _f(..., "primary vertical stiffness per axlebox, N/m; K_pz")
+    C_px: NonNeg = _f(0.0, "primary longitudinal damping per axlebox, N·s/m; C_px")
+    C_py: NonNeg = _f(0.0, "primary lateral damping per axlebox, N·s/m; C_py")
+    C_pz: NonNeg = _f(0.0, "primary vertical damping per axlebox, N·s/m; C_pz")
+    K_sy: Pos = _f(..., "secondary lateral stiffness per truck side, N/m; K_sy")
+    K_sz: Pos = _f(..., "secondary vertical stiffness per truck side, N/m; K_sz")
+    C_sy: NonNeg = _f(0.0, "secondary lateral damping per truck side, N·s/m; C_sy")
+    C_sz: NonNeg = _f(0.0, "secondary vertical damping per truck side, N·s/m; C_sz")
+    K_spsi: NonNeg = _f(..., "secondary yaw stiffness per truck, N·m/rad; K_sψ")
+    C_spsi: NonNeg = _f(0.0, "secondary yaw damping per truck, N·m·s/rad; C_sψ")
+    T_spsi: Pos = _f(..., "secondary yaw break-away torque (centre plate), N·m; T_sψ")
+    N_w: Pos | None = _f(None, "static wheel load, N; N_w (default: vehicle weight / 8)")
+
+    @property
+    def wheel_load(self) -> float:
+        """N_w: given, or the vehicle's weight shared by its eight wheels, N."""
+        if self.N_w is not None:
+            return self.N_w
+        return (self.M_c + 2 * self.M_t + 4 * self.M_w) * G_ACC / 8.0
+
+    @property
+    def axle_load(self) -> float:
+        """W_A = 2 N_w, N."""
+        return 2.0 * self.wheel_load
+
+
+class Truck(Section):
+    """``[truck]``: type and primary suspension, physical or generalized."""
+
+    type: TruckType = _f(..., "C | R | US | UW | CD | USD")
+    K_b: Pos | None = _f(None, "generalized bending stiffness, N·m/rad; K_b")
+    K_s: Pos | None = _f(None, "generalized shear stiffness, N/m; K_s")
+    a_s: float | None = _f(None, "unsymmetric parameter, m; a_s (eq 3.4)")
+    K_px: Pos | None = _f(None, "primary longitudinal stiffness per axlebox, N/m; K_px")
+    K_x1: Pos | None = _f(None, "leading-axle longitudinal stiffness per axlebox, N/m; K_x1")
+    K_x2: Pos | None = _f(None, "trailing-axle longitudinal stiffness per axlebox, N/m; K_x2")
+    K_py: Pos | None = _f(None, "primary lateral stiffness per axlebox, N/m; K_py")
+    k_b: NonNeg | None = _f(None, "inter-axle bending stiffness (R), N·m/rad; k_b")
+    k_s: NonNeg | None = _f(None, "inter-axle shear stiffness (R), N/m; k_s")
+    C_ppsi: NonNeg | None = _f(None, "primary yaw damper coefficient (CD, USD), N·m·s/rad; C_pψ")
+    K_dpsi: Pos | None = _f(None, "yaw damper series stiffness (CD, USD), N·m/rad; K_dψ")
+    direction: Literal["forward", "reverse"] = _f(
+        "forward", "running direction: 'reverse' swaps leading and trailing axles (§3.6)"
+    )
+    switched_dampers: bool = _f(
+        False, "switched yaw dampers (Fig 3.9): the soft axle is always the leading one"
+    )
+
+    @model_validator(mode="after")
+    def _dampers(self) -> Truck:
+        has_damper = self.type in ("CD", "USD")
+        if has_damper and (self.C_ppsi is None or self.K_dpsi is None):
+            raise ValueError(f"truck type {self.type} needs the yaw damper C_ppsi and K_dpsi")
+        if not has_damper and (self.C_ppsi or self.K_dpsi):
+            raise ValueError(
+                f"truck type {self.type} has no primary yaw damper: remove C_ppsi / K_dpsi "
+                "(use CD or USD)"
+            )
+        return self
+
+
+class WheelRail(Section):
+    """``[wheel_rail]``: linearized geometry and/or profiles."""
+
+    r0: Pos = _f(..., "centred rolling radius, m; r_o")
+    conicity: float = _f(0.15, "effective conicity, -; λ", gt=0, lt=1)
+    delta0: NonNeg = _f(0.0, "centred contact angle, rad; δ_o")
+    Delta: NonNeg = _f(0.0, "contact angle difference coefficient, -; Δ (eq 2.2)")
+    Gamma: NonNeg = _f(0.0, "wheelset roll coefficient, -; Γ (eq 2.3)")
+    flange_clearance: Pos = _f(0.010, "lateral flange clearance, m", le=0.05)
+    wheel_profile: str | None = _f(None, "wheel profile file (relative to the case file)")
+    wheel_profile_right: str | None = _f(None, "right wheel profile if different")
+    rail_profile: str | None = _f(None, "rail profile file (relative to the case file)")
+    rail_profile_right: str | None = _f(None, "right rail profile if different")
+    track_gauge: Pos = _f(1.435, "track gauge, m", ge=0.5, le=2.0)
+    gauge_height: NonNeg = _f(0.014, "height below rail top where gauge is measured, m")
+    rail_inclination: Annotated[float, BeforeValidator(_slope)] = _f(
+        0.025, "rail inclination as a slope (0.025) or '1:40'", ge=0, le=0.2
+    )
+    rail_inclined_in_file: bool = _f(
+        False, "true when the rail file is already inclined (do not rotate again)"
+    )
+    flange_back: Pos = _f(1.360, "wheelset flange-back (back-to-back) distance, m", ge=0.5, le=2.0)
+    tape_offset: Pos = _f(0.070, "tape circle from the flange back, m")
+    linear_from_profiles: bool = _f(
+        False, "use λ, δ0, Δ, Γ fitted to the profiles in the linear analyses"
+    )
+    fit_amplitude: Pos = _f(0.003, "half-range of the linear fit about the centre, m")
+
+    @model_validator(mode="after")
+    def _profiles(self) -> WheelRail:
+        if self.linear_from_profiles and not (self.wheel_profile and self.rail_profile):
+            raise ValueError("linear_from_profiles needs wheel_profile and rail_profile")
+        return self
+
+
+class PolachParams(Section):
+    kA: float = _f(1.0, "Polach 2005 reduction in the adhesion area, -", gt=0, le=1)
+    kS: float = _f(0.4, "Polach 2005 reduction in the slip area, -", gt=0, le=1)
+    A: float = _f(0.4, "ratio μ∞/μ0 of limit to static friction, -", gt=0, le=1)
+    B: NonNeg = _f(0.0, "friction decay with slip velocity, s/m (0: constant μ)")
+
+    @model_validator(mode="after")
+    def _order(self) -> PolachParams:
+        if self.kS > self.kA:
+            raise ValueError(f"kS ({self.kS}) must not exceed kA ({self.kA})")
+        return self
+
+
+class FastsimParams(Section):
+    nx: int = _f(40, "grid points in the rolling direction", ge=4, le=1000)
+    ny: int = _f(40, "strips across the contact", ge=4, le=1000)
+
+
+class Creep(Section):
+    """``[creep]``: Kalker coefficients (100 % values) and the saturation law."""
+
+    source: Literal["given", "hertz"] = Field(
+        "given",
+        alias="from",
+        description="'given': f11..f33 below; 'hertz': computed from Hertz/Kalker",
+    )
+    f11: Pos | None = _f(None, "longitudinal creep coefficient at 100 % Kalker, N; f11")
+    f22: Pos | None = _f(None, "lateral creep coefficient at 100 % Kalker, N; f22")
+    f23: NonNeg | None = _f(None, "lateral/spin creep coefficient at 100 % Kalker, N·m; f23")
+    f33: NonNeg | None = _f(None, "spin creep coefficient at 100 % Kalker, N·m²; f33")
+    kalker_fraction: float = _f(1.0, "fraction of Kalker's values used (thesis: 0.5, 1.0)", gt=0, le=1)
+    mu: float = _f(0.5, "wheel/rail friction coefficient, -; μ", gt=0, le=1)
+    law: CreepLaw = _f("vermeulen_johnson", "creep saturation law")
+    E: Pos = _f(2.1e11, "Young's modulus of wheel and rail, Pa")
+    nu: float = _f(0.28, "Poisson's ratio, -", gt=0, lt=0.5)
+    rail_crown_radius: Pos = _f(0.3, "rail head transverse radius for Hertz when no profile, m")
+    wheel_transverse_radius: float = _f(
+        math.inf, "wheel tread transverse radius when no profile, m (inf: conical)"
+    )
+    polach: PolachParams = Field(default_factory=PolachParams)
+    fastsim: FastsimParams = Field(default_factory=FastsimParams)
+
+    @model_validator(mode="after")
+    def _given(self) -> Creep:
+        if self.source == "given":
+            missing = [k for k in ("f11", "f22", "f23", "f33") if getattr(self, k) is None]
+            if missing:
+                raise ValueError(
+                    f"creep coefficients {', '.join(missing)} are missing "
+                    "(give them, or set from = 'hertz')"
+                )
+        return self
+
+    def coefficients(self) -> tuple[float, float, float, float]:
+        """(f11, f22, f23, f33) actually used: Kalker values times ``kalker_fraction``."""
+        if self.source != "given":
+            raise ValueError("coefficients come from Hertz/Kalker: use railcli.creep")
+        k = self.kalker_fraction
+        return (k * self.f11, k * self.f22, k * self.f23, k * self.f33)  # type: ignore[operator]
+
+
+class Track(Section):
+    """``[track]``: curvature (degrees, 100 ft chord) or radius, cant deficiency, speed."""
+
+    curvature_deg: float | None = _f(None, "degree of curve, 100 ft chord, deg", gt=0, lt=60)
+    radius: Pos | None = _f(None, "curve radius, m", ge=10)
+    cant_deficiency: float = _f(0.0, "cant deficiency, rad; φ_d", ge=-0.2, le=0.2)
+    speed: Pos | None = _f(None, "vehicle speed, m/s; V")
+    hand: Literal["right", "left"] = _f("right", "curve direction (right-hand: centre to the right)")
+
+    @model_validator(mode="after")
+    def _one(self) -> Track:
+        if self.curvature_deg is not None and self.radius is not None:
+            raise ValueError("give curvature_deg or radius, not both")
+        return self
+
+    @property
+    def R(self) -> float | None:
+        """Curve radius in m (None on tangent track)."""
+        if self.radius is not None:
+            return self.radius
+        if self.curvature_deg is not None:
+            return degree_of_curve_to_radius(self.curvature_deg)
+        return None
+
+
+class AnalysisOptions(Section):
+    """``[analysis.<name>]``: options per analysis."""
+
+    eigen: EigenOptions = Field(default_factory=EigenOptions)
+    linear_curving: LinearCurvingOptions = Field(default_factory=LinearCurvingOptions)
+    nonlinear_curving: NonlinearCurvingOptions = Field(default_factory=NonlinearCurvingOptions)
+    tradeoff: TradeoffOptions = Field(default_factory=TradeoffOptions)
+    contact_geometry: ContactGeometryOptions = Field(default_factory=ContactGeometryOptions)
+    creep: CreepOptions = Field(default_factory=CreepOptions)
+
+
+class Output(Section):
+    """``[output]``."""
+
+    directory: str = _f("results", "output directory OUT (relative to the working directory)")
+    plots: bool = _f(True, "write plots")
+    formats: list[Literal["png", "svg", "pdf"]] = Field(
+        default_factory=lambda: ["png"], min_length=1, description="plot file formats"
+    )
+
+
+class Expectation(Section):
+    """One expected scalar result of ``[expect]``."""
+
+    value: float | None = _f(..., "expected value (null: expect no result)")
+    abs_tol: NonNeg | None = _f(None, "absolute tolerance")
+    rel_tol: NonNeg | None = _f(None, "relative tolerance")
+    source: str = _f(..., "where the expectation comes from, e.g. 'railcli 0.1.0 run'")
+    thesis: float | None = _f(None, "the thesis' value, for the side-by-side table")
+    note: str = _f("", "what explains a gap to the thesis")
+
+    @model_validator(mode="after")
+    def _tol(self) -> Expectation:
+        if self.value is not None and self.abs_tol is None and self.rel_tol is None:
+            raise ValueError("give abs_tol and/or rel_tol")
+        return self
+
+    def holds(self, obtained: float | None) -> bool:
+        if self.value is None or obtained is None:
+            return self.value is None and obtained is None
+        if not math.isfinite(obtained):
+            return False
+        err = abs(obtained - self.value)
+        ok_abs = self.abs_tol is not None and err <= self.abs_tol
+        ok_rel = self.rel_tol is not None and err <= self.rel_tol * abs(self.value)
+        return ok_abs or ok_rel
+
+
+class GridAxis(Section):
+    """One swept parameter of ``[sweep]``.
+
+    Either explicit ``values`` or a range ``start``/``stop``/``num`` spaced ``lin`` or ``log``
+    (endpoints included).  A string ``"truck.K_b=1e5:1e7:30:log"`` or
+    ``"wheel_rail.conicity=0.1,0.15,0.25"`` is accepted too (the ``--grid`` syntax).
+    ``scale = "log"`` with explicit values only sets logarithmic plot axes.
+    """
+
+    path: str = Field(
+        ..., pattern=r"^[A-Za-z_][A-Za-z0-9_]*(\.[A-Za-z_][A-Za-z0-9_]*)+$",
+        description="dotted case path, e.g. 'truck.K_b'",
+    )
+    values: list[float | int | str | bool] | None = Field(
+        None, min_length=1, description="explicit values"
+    )
+    start: float | None = _f(None, "first value")
+    stop: float | None = _f(None, "last value")
+    num: int | None = _f(None, "number of values", ge=1, le=100_000)
+    scale: Literal["lin", "log"] = _f("lin", "spacing between start and stop")
+
+    @model_validator(mode="before")
+    @classmethod
+    def _text(cls, v: Any) -> Any:
+        if isinstance(v, str):
+            from railcli.sweep.grid import parse_axis_text
+
+            return parse_axis_text(v)
+        return v
+
+    @model_validator(mode="after")
+    def _form(self) -> GridAxis:
+        ranged = (self.start, self.stop, self.num)
+        if self.values is None and any(v is None for v in ranged):
+            raise ValueError("give values = [...] or start, stop and num")
+        if self.values is not None and any(v is not None for v in ranged):
+            raise ValueError("give values or start/stop/num, not both")
+        if self.scale == "log":
+            if self.values is None and min(self.start, self.stop) <= 0:  # type: ignore[type-var]
+                raise ValueError("a log grid needs positive start and stop")
+            if self.values is not None and not all(
+                isinstance(x, (int, float)) and not isinstance(x, bool) and x > 0
+                for x in self.values
+            ):
+                raise ValueError("a log axis needs positive numeric values")
+        if self.values is None and not (math.isfinite(self.start) and math.isfinite(self.stop)):
+            raise ValueError("start and stop must be finite")
+        return self
+
+
+class Sweep(Section):
+    """``[sweep]``: a parameter grid (see ``railcli sweep``)."""
+
+    grid: list[GridAxis] = Field(default_factory=list, description="swept parameters")
+    mode: Literal["product", "zip"] = _f("product", "full-factorial or zipped axes")
+    contour: list[str] = Field(default_factory=list, description="results to contour (2-D grids)")
+
+    @model_validator(mode="after")
+    def _unique(self) -> Sweep:
+        paths = [a.path for a in self.grid]
+        dup = sorted({p for p in paths if paths.count(p) > 1})
+        if dup:
+            raise ValueError(f"parameter swept twice: {', '.join(dup)}")
+        return self
+
+
+class Case(Section):
+    """A whole validated case."""
+
+    case: CaseMeta
+    vehicle: Vehicle
+    truck: Truck
+    wheel_rail: WheelRail
+    creep: Creep
+    track: Track = Field(default_factory=Track)
+    analysis: AnalysisOptions = Field(default_factory=AnalysisOptions)
+    output: Output = Field(default_factory=Output)
+    expect: dict[str, Expectation] = Field(default_factory=dict)
+    sweep: Sweep | None = None
+
+    @field_validator("expect")
+    @classmethod
+    def _expect_names(cls, v: dict[str, Expectation]) -> dict[str, Expectation]:
+        return v
+
+    @model_validator(mode="after")
+    def _feasible(self) -> Case:
+        self.primary()  # raises InfeasibleSuspension (a ValueError) with the reason
+        return self
+
+    def primary(self) -> Primary:
+        """The resolved primary suspension (eqs 3.1-3.11)."""
+        t = self.truck
+        try:
+            return resolve_primary(
+                t.type, b=self.vehicle.b, d_p=self.vehicle.d_p, K_b=t.K_b, K_s=t.K_s, a_s=t.a_s,
+                K_px=t.K_px, K_x1=t.K_x1, K_x2=t.K_x2, K_py=t.K_py, k_b=t.k_b, k_s=t.k_s,
+            )
+        except InfeasibleSuspension as exc:
+            raise ValueError(f"truck: {exc}") from None

@@ -1,0 +1,135 @@
+"""Kalker's FASTSIM (VSD 11 (1982) 1-13): the simplified theory on a discretized ellipse.
+
+The ellipse x²/a² + y²/b² <= 1 (x rolling direction, material enters at x = +a(y)) is cut into ``ny``
+strips of equal width; each strip carries ``nx`` equal elements between its leading and trailing
+edges, tractions live on the ``nx + 1`` element boundaries.  Marching from the leading edge
+(traction zero there), Kalker's rule with the rigid slip (ξ − φy, η + φx):
+
+    p_x ← p_x − Δx (ξ/L1 − φ y/L3),    p_y ← p_y − Δx (η/L2 + φ x/L3),
+
+x taken mid-element (exact for the linear spin term), then the tentative traction is scaled back
+onto the bound μ p_z where it exceeds it (slip).  p_z is Kalker's parabolic pressure
+(2N/(πab))(1 − x²/a² − y²/b²), normalised so that its discrete integral is exactly N; forces are
+trapezoidal sums along each strip, so the resultant can never exceed μN.
+
+Flexibilities from the creep coefficients (facts.md §1c with the f_ij of §1c substituted):
+L1 = 8a²b/(3 f11), L2 = 8a²b/(3 f22), L3 = π a³ b/(4 f23), so that at small creepage
+Fx = −f11 ξ, Fy = −f22 η − f23 φ exactly (up to the strip quadrature, relative 1/(2 ny²)).
+The moment is FASTSIM's own: Mz = (3π/32)(a²b/... ) see :func:`linear_moments`; it is not Kalker's
+f23 η − f33 φ (the simplified theory has one flexibility per direction).
+"""
+
+from __future__ import annotations
+
+from typing import NamedTuple
+
+import numpy as np
+from numpy.typing import ArrayLike
+
+
+class FastsimResult(NamedTuple):
+    """Total forces (N, N, N·m) and, when asked for, the traction field of every contact.
+
+    Field arrays have shape (..., ny, nx + 1): node coordinates x, y (m), tractions px, py and
+    the bound mu*pz (Pa), and ``slip`` (True where the traction sits on the bound).
+    """
+
+    Fx: np.ndarray
+    Fy: np.ndarray
+    Mz: np.ndarray
+    x: np.ndarray | None = None
+    y: np.ndarray | None = None
+    px: np.ndarray | None = None
+    py: np.ndarray | None = None
+    bound: np.ndarray | None = None
+    slip: np.ndarray | None = None
+
+
+def flexibilities(a: ArrayLike, b: ArrayLike, f11: ArrayLike, f22: ArrayLike,
+                  f23: ArrayLike) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+    """L1, L2, L3 (m/Pa) reproducing f11, f22, f23 in the linear limit (L3 = inf when f23 = 0)."""
+    a_ = np.asarray(a, float)
+    b_ = np.asarray(b, float)
+    with np.errstate(divide="ignore"):
+        L1 = 8.0 * a_**2 * b_ / (3.0 * np.asarray(f11, float))
+        L2 = 8.0 * a_**2 * b_ / (3.0 * np.asarray(f22, float))
+        L3 = np.pi * a_**3 * b_ / (4.0 * np.asarray(f23, float))
+    return L1, L2, L3
+
+
+def linear_moments(a: ArrayLike, b: ArrayLike, L2: ArrayLike,
+                   L3: ArrayLike) -> tuple[np.ndarray, np.ndarray]:
+    """FASTSIM's small-creepage moment coefficients (m23, m33): Mz = m23·η − m33·φ.
+
+    m23 = π a³ b/(4 L2) and m33 = 8 a² b³/(15 L3), the exact integrals of the simplified theory.
+    """
+    a_ = np.asarray(a, float)
+    b_ = np.asarray(b, float)
+    return np.pi * a_**3 * b_ / (4.0 * np.asarray(L2, float)), (
+        8.0 * a_**2 * b_**3 / (15.0 * np.asarray(L3, float)))
+
+
+def fastsim(xi_x: ArrayLike, xi_y: ArrayLike, spin: ArrayLike, *, N: ArrayLike, mu: ArrayLike,
+            a: ArrayLike, b: ArrayLike, L1: ArrayLike, L2: ArrayLike, L3: ArrayLike,
+            nx: int = 40, ny: int = 40, return_field: bool = False) -> FastsimResult:
+    """FASTSIM for broadcastable arrays of contacts (creepages -, -, 1/m; N, μ, a, b, L's)."""
+    args = np.broadcast_arrays(*(np.asarray(v, float) for v in
+                                 (xi_x, xi_y, spin, N, mu, a, b, L1, L2, L3)))
+    shape = args[0].shape
+    xi, eta, phi, N_, mu_, a_, b_, l1, l2, l3 = (v.reshape(-1, 1) for v in args)
+    if np.any(N_ < 0) or np.any(~(a_ > 0)) or np.any(~(b_ > 0)):
+        raise ValueError("FASTSIM needs N >= 0 and positive semi-axes")
+    dy = 2.0 * b_ / ny                                            # (K, 1)
+    yj = -b_ + (np.arange(ny) + 0.5) * dy                         # (K, ny)
+    aj = a_ * np.sqrt(1.0 - (yj / b_) ** 2)                       # strip half-length
+    dx = 2.0 * aj / nx
+    k = np.arange(nx + 1)
+    # node pressure up to a constant: 1 − x²/a² − y²/b² = (aj² − x²)/a²
+    xk = aj[..., None] - k * dx[..., None]                         # (K, ny, nx+1)
+    shape_p = np.maximum(aj[..., None] ** 2 - xk**2, 0.0) / a_[..., None] ** 2
+    wk = np.where((k == 0) | (k == nx), 0.5, 1.0) * (dx * dy)[..., None]
+    with np.errstate(invalid="ignore", divide="ignore"):
+        scale = np.where(N_ > 0, N_ / np.sum(shape_p * wk, axis=(1, 2))[:, None], 0.0)
+    bound = mu_[..., None] * scale[..., None] * shape_p           # μ p_z at the nodes
+    inv1, inv2 = 1.0 / l1, 1.0 / l2
+    inv3 = np.where(np.isinf(l3), 0.0, 1.0 / np.where(np.isinf(l3), 1.0, l3))
+    sx = xi * inv1 - phi * yj * inv3                               # (K, ny), constant on a strip
+    px = np.zeros_like(yj)
+    py = np.zeros_like(yj)
+    Fx = np.zeros(xi.shape[0])
+    Fy = np.zeros_like(Fx)
+    Mz = np.zeros_like(Fx)
+    keep = return_field
+    if keep:
+        PX = np.zeros(xk.shape)
+        PY = np.zeros(xk.shape)
+        SL = np.zeros(xk.shape, bool)
+    eta2 = eta * inv2
+    phi3 = phi * inv3
+    for i in range(1, nx + 1):
+        xm = aj - (i - 0.5) * dx
+        px = px - dx * sx
+        py = py - dx * (eta2 + phi3 * xm)
+        g = bound[:, :, i]
+        mag = np.hypot(px, py)
+        over = mag > g
+        if over.any():
+            f = np.where(over, g / np.where(over, mag, 1.0), 1.0)
+            px = px * f
+            py = py * f
+        w = wk[:, :, i]
+        xi_nodes = xk[:, :, i]
+        Fx += np.sum(w * px, axis=1)
+        Fy += np.sum(w * py, axis=1)
+        Mz += np.sum(w * (xi_nodes * py - yj * px), axis=1)
+        if keep:
+            PX[:, :, i] = px
+            PY[:, :, i] = py
+            SL[:, :, i] = over
+    res = [Fx.reshape(shape), Fy.reshape(shape), Mz.reshape(shape)]
+    if keep:
+        fshape = (*shape, ny, nx + 1)
+        yk = np.broadcast_to(yj[..., None], xk.shape)
+        res += [xk.reshape(fshape), yk.reshape(fshape), PX.reshape(fshape), PY.reshape(fshape),
+                bound.reshape(fshape), SL.reshape(fshape)]
+    return FastsimResult(*res)

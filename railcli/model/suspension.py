@@ -1,0 +1,163 @@
+"""Primary-suspension conversions between physical and generalized (Wickens) stiffnesses.
+
+Physical: per-axlebox longitudinal ``K_px`` (or per axle ``K_x1``, ``K_x2`` for the US truck),
+lateral ``K_py``, inter-axle bending ``k_b`` and shear ``k_s``.  Generalized: bending ``K_b``,
+shear ``K_s`` and the unsymmetric parameter ``a_s`` (thesis §3.2-3.3, Wickens [6]).
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+
+class InfeasibleSuspension(ValueError):
+    """The requested generalized stiffnesses cannot be realized by the truck type."""
+
+
+@dataclass(frozen=True)
+class Primary:
+    """A resolved primary suspension: both views, SI units."""
+
+    K_x1: float  #: leading-axle longitudinal stiffness per axlebox, N/m
+    K_x2: float  #: trailing-axle longitudinal stiffness per axlebox, N/m
+    K_py: float | None  #: lateral stiffness per axlebox, N/m (None: not needed / not given)
+    k_b: float  #: inter-axle bending stiffness, N·m/rad
+    k_s: float  #: inter-axle shear stiffness, N/m
+    K_b: float  #: generalized bending stiffness, N·m/rad
+    K_s: float  #: generalized shear stiffness, N/m
+    a_s: float  #: unsymmetric parameter, m
+
+
+def bending_from_physical(K_x1: float, K_x2: float, d_p: float, k_b: float = 0.0) -> float:
+    """Eqs 3.1 / 3.5(a): the two axles' yaw springs 2 K_x d_p² in series, plus k_b."""
+    return 2.0 * K_x1 * K_x2 * d_p**2 / (K_x1 + K_x2) + k_b
+
+
+def shear_from_physical(
+    K_x1: float, K_x2: float, K_py: float, d_p: float, b: float, k_s: float = 0.0
+) -> float:
+    """Eqs 3.2 / 3.5(b): lateral and frame-yaw paths in series, plus k_s."""
+    ksum = (K_x1 + K_x2) * d_p**2
+    return K_py * ksum / (2.0 * b**2 * K_py + ksum) + k_s
+
+
+def asymmetry_from_physical(K_x1: float, K_x2: float, b: float) -> float:
+    """Eq 3.4: a_s = -b (K_x1 - K_x2) / (K_x1 + K_x2)."""
+    return -b * (K_x1 - K_x2) / (K_x1 + K_x2)
+
+
+def shear_limit(K_b: float, b: float, a_s: float = 0.0) -> float:
+    """Largest shear stiffness a framed truck realizes: eq 3.3 (a_s = 0) and eq 3.11."""
+    return K_b / (b**2 - a_s**2)
+
+
+def longitudinal_from_bending(K_b: float, a_s: float, d_p: float, b: float) -> tuple[float, float]:
+    """Eqs 3.7(a), 3.7(b): K_x1 = b K_b / (d_p² (b + a_s)), K_x2 = b K_b / (d_p² (b - a_s))."""
+    if not abs(a_s) < b:
+        raise InfeasibleSuspension(f"|a_s| = {abs(a_s):g} m must be below b = {b:g} m (eq 3.7)")
+    return b * K_b / (d_p**2 * (b + a_s)), b * K_b / (d_p**2 * (b - a_s))
+
+
+def lateral_from_shear(K_b: float, K_s: float, a_s: float, b: float) -> float:
+    """Eq 3.10 (common factor 2 b² cancelled): K_py = K_s K_b / (K_b - K_s (b² - a_s²))."""
+    den = K_b - K_s * (b**2 - a_s**2)
+    if den <= 0.0:
+        lim = shear_limit(K_b, b, a_s)
+        eq = "3.3" if a_s == 0 else "3.11"
+        raise InfeasibleSuspension(
+            f"K_s = {K_s:.4g} N/m exceeds the largest shear stiffness a framed truck realizes, "
+            f"K_b/(b² - a_s²) = {lim:.4g} N/m (eq {eq}); use truck type R or lower K_s"
+        )
+    return K_s * K_b / den
+
+
+def resolve_primary(
+    truck_type: str,
+    *,
+    b: float,
+    d_p: float,
+    K_b: float | None = None,
+    K_s: float | None = None,
+    a_s: float | None = None,
+    K_px: float | None = None,
+    K_x1: float | None = None,
+    K_x2: float | None = None,
+    K_py: float | None = None,
+    k_b: float | None = None,
+    k_s: float | None = None,
+) -> Primary:
+    """Resolve either input form into both (eqs 3.1-3.11).
+
+    Framed trucks (C, CD, US, USD) carry all inter-wheelset stiffness through the frame: from
+    (K_b, K_s, a_s) the axlebox stiffnesses follow and K_s is bounded by eqs 3.3 / 3.11.  R and
+    UW trucks add a direct inter-axle connection: K_b comes from the primary yaw springs and any
+    shear stiffness above what the frame provides is the inter-axle k_s (needs K_py), or, without
+    K_py, the whole K_s is taken as inter-axle (the frameless 4-DOF model of eqs 3.16-3.19).
+    """
+    framed = truck_type in ("C", "CD", "US", "USD")
+    symmetric = truck_type in ("C", "CD", "R", "UW")
+    generalized = K_b is not None or K_s is not None
+    physical = any(v is not None for v in (K_px, K_x1, K_x2))
+    if generalized and physical:
+        raise InfeasibleSuspension(
+            "give the primary suspension either generalized (K_b, K_s, a_s) or physical "
+            "(K_px or K_x1/K_x2, K_py), not both"
+        )
+    if not generalized and not physical:
+        raise InfeasibleSuspension("no primary suspension given: set K_b and K_s, or K_px and K_py")
+
+    if generalized:
+        if K_b is None or K_s is None:
+            raise InfeasibleSuspension("generalized primary needs both K_b and K_s")
+        a = a_s or 0.0
+        if symmetric and a != 0.0:
+            raise InfeasibleSuspension(f"truck type {truck_type} is symmetric: a_s must be 0")
+        if framed:
+            if k_b or k_s:
+                raise InfeasibleSuspension(
+                    f"truck type {truck_type} has no inter-axle connection: k_b, k_s must be 0"
+                )
+            if K_py is not None:
+                raise InfeasibleSuspension(
+                    f"for truck type {truck_type} K_py follows from K_s (eq 3.10): give one"
+                )
+            kx1, kx2 = longitudinal_from_bending(K_b, a, d_p, b)
+            kpy = lateral_from_shear(K_b, K_s, a, b)
+            return Primary(kx1, kx2, kpy, 0.0, 0.0, K_b, K_s, a)
+        # R / UW: primary yaw springs give K_b (k_b = 0 unless given); k_s takes the rest.
+        kb_inter = k_b or 0.0
+        if kb_inter >= K_b:
+            raise InfeasibleSuspension(f"k_b = {kb_inter:g} must be below K_b = {K_b:g}")
+        kpx = (K_b - kb_inter) / d_p**2
+        if K_py is None:
+            ks_inter = K_s
+        else:
+            ks_inter = K_s - shear_from_physical(kpx, kpx, K_py, d_p, b)
+            if ks_inter < 0:
+                raise InfeasibleSuspension(
+                    f"K_s = {K_s:.4g} N/m is below what the frame alone gives with K_py = "
+                    f"{K_py:.4g} N/m; lower K_py or raise K_s"
+                )
+        return Primary(kpx, kpx, K_py, kb_inter, ks_inter, K_b, K_s, 0.0)
+
+    # physical input
+    if K_px is not None and (K_x1 is not None or K_x2 is not None):
+        raise InfeasibleSuspension("give K_px (symmetric) or K_x1 and K_x2 (unsymmetric), not both")
+    if K_px is not None:
+        kx1 = kx2 = K_px
+    else:
+        if K_x1 is None or K_x2 is None:
+            raise InfeasibleSuspension("unsymmetric primary needs both K_x1 and K_x2")
+        kx1, kx2 = K_x1, K_x2
+        if symmetric and kx1 != kx2:
+            raise InfeasibleSuspension(f"truck type {truck_type} is symmetric: K_x1 must equal K_x2")
+    if K_py is None:
+        raise InfeasibleSuspension("physical primary needs K_py")
+    kb_i, ks_i = k_b or 0.0, k_s or 0.0
+    if framed and (kb_i or ks_i):
+        raise InfeasibleSuspension(
+            f"truck type {truck_type} has no inter-axle connection: k_b, k_s must be 0"
+        )
+    Kb = bending_from_physical(kx1, kx2, d_p, kb_i)
+    Ks = shear_from_physical(kx1, kx2, K_py, d_p, b, ks_i)
+    return Primary(kx1, kx2, K_py, kb_i, ks_i, Kb, Ks, asymmetry_from_physical(kx1, kx2, b))

@@ -1,0 +1,143 @@
+"""Run a validated case: dispatch its analyses, then write tables, plots and provenance."""
+
+from __future__ import annotations
+
+import os
+import time
+from dataclasses import dataclass, field
+from pathlib import Path
+from typing import Any
+
+import tomli_w
+
+from railcli.analyses import registry
+from railcli.analyses.base import AnalysisResult, Figure, RunContext, Scalar, SolverError
+from railcli.case.loader import LoadedCase
+from railcli.case.schema import Case
+from railcli.citations import CITATIONS
+from railcli.output import provenance as prov
+from railcli.output.writer import staging_dir, write_json, write_results
+
+
+class AnalysisUnavailable(RuntimeError):
+    """The case asks for an analysis this installation does not provide."""
+
+
+@dataclass
+class RunOutcome:
+    directory: Path
+    scalars: dict[str, Scalar]
+    warnings: list[str] = field(default_factory=list)
+    wall_time_s: float = 0.0
+
+
+def resolved_toml(case: Case) -> str:
+    """The resolved case (defaults, inheritance and overrides applied) as TOML."""
+    data = case.model_dump(mode="json", by_alias=True, exclude_none=True)
+    data["case"].pop("extends", None)  # already applied
+    return tomli_w.dumps(_strip_none(data))
+
+
+def _strip_none(v: Any) -> Any:
+    if isinstance(v, dict):
+        return {k: _strip_none(x) for k, x in v.items() if x is not None}
+    if isinstance(v, list):
+        return [_strip_none(x) for x in v if x is not None]
+    return v
+
+
+def run_analyses(case: Case, ctx: RunContext) -> list[AnalysisResult]:
+    """Compute every analysis of the case (no files written)."""
+    results = []
+    for name in case.case.analysis:
+        try:
+            spec = registry.get(name)
+        except (ImportError, AttributeError) as exc:
+            raise AnalysisUnavailable(
+                f"analysis {name!r} is not available in railcli {prov.environment()['railcli_version']}"
+                f" ({exc})"
+            ) from None
+        ctx.log(f"{case.case.name}: {name}")
+        res = spec.run(case, ctx)
+        if not isinstance(res, AnalysisResult):
+            raise SolverError(f"analysis {name!r} returned no result")
+        results.append(res)
+    return results
+
+
+def merge_scalars(results: list[AnalysisResult]) -> dict[str, Scalar]:
+    out: dict[str, Scalar] = {}
+    for res in results:
+        for k, v in res.scalars.items():
+            if k in out:
+                raise SolverError(f"result {k!r} is produced by two analyses")
+            out[k] = v
+    return out
+
+
+def run_case(
+    loaded: LoadedCase, out_root: Path | None = None, ctx: RunContext | None = None
+) -> RunOutcome:
+    """Run ``loaded`` and write ``OUT/<case name>/`` atomically."""
+    case = loaded.case
+    ctx = ctx or RunContext()
+    ctx.case_path = loaded.path
+    t0 = time.perf_counter()
+    results = run_analyses(case, ctx)
+    scalars = merge_scalars(results)
+    figures: list[Figure] = []
+    if case.output.plots:
+        import matplotlib
+
+        matplotlib.use("Agg")
+        for res in results:
+            spec = registry.get(res.analysis)
+            if spec.plot is not None:
+                figures.extend(spec.plot(res, case))
+    wall = time.perf_counter() - t0
+
+    root = Path(out_root) if out_root is not None else Path(case.output.directory)
+    final = root / case.case.name
+    resolved = resolved_toml(case)
+    case_hash = prov.sha256_text(resolved)
+    env = prov.environment()
+    meta = {
+        "title": f"railcli {case.case.name}",
+        "description": f"case {case.case.name}; resolved-case sha256 {case_hash}; "
+        f"railcli {env['railcli_version']}",
+        "software": f"railcli {env['railcli_version']}",
+    }
+    inputs = sorted({Path(p).resolve() for r in results for p in r.inputs})
+    citations = sorted({c for r in results for c in ["narayanaswamy1998", *r.citations]})
+    with staging_dir(final) as tmp:
+        written = write_results(tmp, results, figures, case.output.formats, meta)
+        (tmp / "case.resolved.toml").write_text(resolved, encoding="utf-8")
+        written.append(tmp / "case.resolved.toml")
+        run = {
+            "case": case.case.name,
+            "analyses": list(case.case.analysis),
+            "results": scalars,
+            "warnings": [w for r in results for w in r.warnings],
+            "equations": {r.analysis: r.equations for r in results},
+            "citations": {k: CITATIONS.get(k, k) for k in citations},
+            "provenance": {
+                **env,
+                "command_line": ctx.command_line or prov.command_line(),
+                "timestamp_utc": prov.utc_now(),
+                "case_file": str(loaded.path),
+                "case_sha256": prov.sha256_file(loaded.path),
+                "extends": [
+                    {"file": str(p), "sha256": prov.sha256_file(p)} for p in loaded.sources
+                ],
+                "resolved_case_sha256": case_hash,
+                "input_files": [{"file": str(p), "sha256": prov.sha256_file(p)} for p in inputs],
+                "solver": {r.analysis: r.solver for r in results},
+                "wall_time_s": wall,
+                "pid": os.getpid(),
+            },
+            "files": [
+                {"file": p.name, "sha256": prov.sha256_file(p)} for p in sorted(written)
+            ],
+        }
+        write_json(tmp / "run.json", run)
+    return RunOutcome(final, scalars, run["warnings"], wall)
