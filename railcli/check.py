@@ -4,6 +4,8 @@ from __future__ import annotations
 
 from pathlib import Path
 
+from rich.markup import escape
+
 from railcli.analyses.base import RunContext, SolverError
 from railcli.case.loader import LoadedCase
 from railcli.runner import AnalysisUnavailable, run_case
@@ -25,14 +27,16 @@ def check_case(loaded: LoadedCase, out_root: Path) -> tuple[list[tuple[str, ...]
         outcome = run_case(loaded, out_root, RunContext(quiet=True))
     except (SolverError, AnalysisUnavailable) as exc:
         rows = [
-            (name, key, _fmt(e.value), f"error: {exc}", _fmt(e.thesis), "FAIL", e.source)
+            (name, key, _fmt(e.value), escape(f"error: {exc}"), _fmt(e.thesis), "FAIL",
+             escape(e.source))
             for key, e in case.expect.items()
         ]
         return rows, len(rows)
     rows, fails = [], 0
     for key, e in case.expect.items():
         if key not in outcome.scalars:
-            rows.append((name, key, _fmt(e.value), "missing", _fmt(e.thesis), "FAIL", e.source))
+            rows.append((name, key, _fmt(e.value), "missing", _fmt(e.thesis), "FAIL",
+                         escape(e.source)))
             fails += 1
             continue
         got = outcome.scalars[key]
@@ -49,6 +53,6 @@ def check_case(loaded: LoadedCase, out_root: Path) -> tuple[list[tuple[str, ...]
             tol.append(f"±{100 * e.rel_tol:g}%")
         rows.append((
             name, key, f"{_fmt(e.value)} {' / '.join(tol)}".strip(), _fmt(got), _fmt(e.thesis),
-            "[green]pass[/]" if ok else "[bold red]FAIL[/]", e.source,
+            "[green]pass[/]" if ok else "[bold red]FAIL[/]", escape(e.source),
         ))
     return rows, fails

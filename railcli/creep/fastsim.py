@@ -2,21 +2,21 @@
 
 The ellipse x²/a² + y²/b² <= 1 (x rolling direction, material enters at x = +a(y)) is cut into ``ny``
 strips of equal width; each strip carries ``nx`` equal elements between its leading and trailing
-edges, tractions live on the ``nx + 1`` element boundaries.  Marching from the leading edge
-(traction zero there), Kalker's rule with the rigid slip (ξ − φy, η + φx):
+edges, tractions live at the element centres (midpoint rule in x and y).  Marching from the
+leading edge (traction zero there), Kalker's rule with the rigid slip (ξ − φy, η + φx):
 
     p_x ← p_x − Δx (ξ/L1 − φ y/L3),    p_y ← p_y − Δx (η/L2 + φ x/L3),
 
 x taken mid-element (exact for the linear spin term), then the tentative traction is scaled back
 onto the bound μ p_z where it exceeds it (slip).  p_z is Kalker's parabolic pressure
-(2N/(πab))(1 − x²/a² − y²/b²), normalised so that its discrete integral is exactly N; forces are
-trapezoidal sums along each strip, so the resultant can never exceed μN.
+(2N/(πab))(1 − x²/a² − y²/b²), normalised so that its discrete integral is exactly N, with the
+same weights as the forces, so the resultant can never exceed μN.
 
 Flexibilities from the creep coefficients (facts.md §1c with the f_ij of §1c substituted):
 L1 = 8a²b/(3 f11), L2 = 8a²b/(3 f22), L3 = π a³ b/(4 f23), so that at small creepage
-Fx = −f11 ξ, Fy = −f22 η − f23 φ exactly (up to the strip quadrature, relative 1/(2 ny²)).
-The moment is FASTSIM's own: Mz = (3π/32)(a²b/... ) see :func:`linear_moments`; it is not Kalker's
-f23 η − f33 φ (the simplified theory has one flexibility per direction).
+Fx = −f11 ξ, Fy = −f22 η − f23 φ (up to the quadrature: relative 1/(2 ny²) across the strips).
+The moment is the simplified theory's own, Mz = m23 η − m33 φ (:func:`linear_moments`), not
+Kalker's f23 η − f33 φ: the simplified theory has one flexibility per direction.
 """
 
 from __future__ import annotations
@@ -30,7 +30,7 @@ from numpy.typing import ArrayLike
 class FastsimResult(NamedTuple):
     """Total forces (N, N, N·m) and, when asked for, the traction field of every contact.
 
-    Field arrays have shape (..., ny, nx + 1): node coordinates x, y (m), tractions px, py and
+    Field arrays have shape (..., ny, nx): element-centre coordinates x, y (m), tractions px, py and
     the bound mu*pz (Pa), and ``slip`` (True where the traction sits on the bound).
     """
 
@@ -80,20 +80,22 @@ def fastsim(xi_x: ArrayLike, xi_y: ArrayLike, spin: ArrayLike, *, N: ArrayLike, 
     if np.any(N_ < 0) or np.any(~(a_ > 0)) or np.any(~(b_ > 0)):
         raise ValueError("FASTSIM needs N >= 0 and positive semi-axes")
     dy = 2.0 * b_ / ny                                            # (K, 1)
-    yj = -b_ + (np.arange(ny) + 0.5) * dy                         # (K, ny)
+    yj = -b_ + (np.arange(ny) + 0.5) * dy                         # (K, ny) strip centres
     aj = a_ * np.sqrt(1.0 - (yj / b_) ** 2)                       # strip half-length
     dx = 2.0 * aj / nx
-    k = np.arange(nx + 1)
-    # node pressure up to a constant: 1 − x²/a² − y²/b² = (aj² − x²)/a²
-    xk = aj[..., None] - k * dx[..., None]                         # (K, ny, nx+1)
-    shape_p = np.maximum(aj[..., None] ** 2 - xk**2, 0.0) / a_[..., None] ** 2
-    wk = np.where((k == 0) | (k == nx), 0.5, 1.0) * (dx * dy)[..., None]
+    # element centres, from the leading edge x = +aj to the trailing edge x = -aj
+    xk = aj[..., None] - (np.arange(nx) + 0.5) * dx[..., None]     # (K, ny, nx)
+    shape_p = (aj[..., None] ** 2 - xk**2) / a_[..., None] ** 2    # 1 - x²/a² - y²/b²
+    w = (dx * dy)[..., None]
     with np.errstate(invalid="ignore", divide="ignore"):
-        scale = np.where(N_ > 0, N_ / np.sum(shape_p * wk, axis=(1, 2))[:, None], 0.0)
-    bound = mu_[..., None] * scale[..., None] * shape_p           # μ p_z at the nodes
+        scale = np.where(N_ > 0, N_ / np.sum(shape_p * w, axis=(1, 2))[:, None], 0.0)
+    bound = mu_[..., None] * scale[..., None] * shape_p           # μ p_z at the centres
     inv1, inv2 = 1.0 / l1, 1.0 / l2
-    inv3 = np.where(np.isinf(l3), 0.0, 1.0 / np.where(np.isinf(l3), 1.0, l3))
+    finite3 = np.isfinite(l3)
+    inv3 = np.where(finite3, 1.0 / np.where(finite3, l3, 1.0), 0.0)
     sx = xi * inv1 - phi * yj * inv3                               # (K, ny), constant on a strip
+    eta2 = eta * inv2
+    phi3 = phi * inv3
     px = np.zeros_like(yj)
     py = np.zeros_like(yj)
     Fx = np.zeros(xi.shape[0])
@@ -104,12 +106,13 @@ def fastsim(xi_x: ArrayLike, xi_y: ArrayLike, spin: ArrayLike, *, N: ArrayLike, 
         PX = np.zeros(xk.shape)
         PY = np.zeros(xk.shape)
         SL = np.zeros(xk.shape, bool)
-    eta2 = eta * inv2
-    phi3 = phi * inv3
-    for i in range(1, nx + 1):
-        xm = aj - (i - 0.5) * dx
-        px = px - dx * sx
-        py = py - dx * (eta2 + phi3 * xm)
+    x_prev = aj
+    for i in range(nx):
+        x_i = xk[:, :, i]
+        h = x_prev - x_i                                           # dx/2 first, then dx
+        px = px - h * sx
+        py = py - h * (eta2 + phi3 * 0.5 * (x_prev + x_i))         # exact for the linear slip
+        x_prev = x_i
         g = bound[:, :, i]
         mag = np.hypot(px, py)
         over = mag > g
@@ -117,18 +120,17 @@ def fastsim(xi_x: ArrayLike, xi_y: ArrayLike, spin: ArrayLike, *, N: ArrayLike, 
             f = np.where(over, g / np.where(over, mag, 1.0), 1.0)
             px = px * f
             py = py * f
-        w = wk[:, :, i]
-        xi_nodes = xk[:, :, i]
-        Fx += np.sum(w * px, axis=1)
-        Fy += np.sum(w * py, axis=1)
-        Mz += np.sum(w * (xi_nodes * py - yj * px), axis=1)
+        wi = w[:, :, 0]
+        Fx += np.sum(wi * px, axis=1)
+        Fy += np.sum(wi * py, axis=1)
+        Mz += np.sum(wi * (x_i * py - yj * px), axis=1)
         if keep:
             PX[:, :, i] = px
             PY[:, :, i] = py
             SL[:, :, i] = over
     res = [Fx.reshape(shape), Fy.reshape(shape), Mz.reshape(shape)]
     if keep:
-        fshape = (*shape, ny, nx + 1)
+        fshape = (*shape, ny, nx)
         yk = np.broadcast_to(yj[..., None], xk.shape)
         res += [xk.reshape(fshape), yk.reshape(fshape), PX.reshape(fshape), PY.reshape(fshape),
                 bound.reshape(fshape), SL.reshape(fshape)]

@@ -1,0 +1,363 @@
+"""Parameter grids: axes from ``[sweep]`` or ``--grid`` strings, points, validation of every point.
+
+Axis syntax (``--grid`` and string entries of ``[sweep] grid``)::
+
+    truck.K_b=1e5:1e7:30:log        start:stop:num[:lin|log], endpoints included
+    wheel_rail.conicity=0.1,0.15    an explicit list (each item read as a TOML value)
+    truck.type=C,R,US               strings are fine where the case takes strings
+
+Points are the full-factorial product of the axes (last axis fastest) or, in ``zip`` mode, the
+axes taken side by side.  Every point is applied to the base case and validated like a case
+before anything runs; faults name the point and the key.
+"""
+
+from __future__ import annotations
+
+import difflib
+import hashlib
+import itertools
+import json
+import math
+import re
+import tomllib
+from collections.abc import Iterable, Sequence
+from dataclasses import dataclass, field
+from typing import Any, Literal
+
+import numpy as np
+from pydantic import BaseModel, ValidationError
+
+from railcli.case.loader import CaseError, Fault, validation_faults
+from railcli.case.schema import Case, GridAxis, Sweep
+
+Mode = Literal["product", "zip"]
+Value = float | int | str | bool
+
+#: top-level tables a sweep may not change
+_FIXED_TABLES = ("case", "output", "expect", "sweep")
+#: units in field descriptions -> column suffix ("" : dimensionless)
+_UNITS = {
+    "m": "m", "kg": "kg", "N": "N", "N/m": "N_m", "N·m": "N_m", "N·m/rad": "N_m_rad",
+    "N·s/m": "N_s_m", "N·m·s/rad": "N_m_s_rad", "kg·m²": "kg_m2", "N·m²": "N_m2", "rad": "rad",
+    "m/s": "m_s", "s": "s", "s/m": "s_m", "Pa": "Pa", "deg": "deg", "degrees": "deg",
+    "Hz": "hz", "-": "",
+}
+_NUM = re.compile(r"^[+-]?(\d+\.?\d*|\.\d+)([eE][+-]?\d+)?$")
+
+
+# --------------------------------------------------------------------------- axis text
+
+
+def _toml_value(raw: str) -> Any:
+    raw = raw.strip()
+    try:
+        return tomllib.loads(f"v = {raw}")["v"]
+    except tomllib.TOMLDecodeError:
+        return raw
+
+
+def parse_axis_text(text: str) -> dict[str, Any]:
+    """``path=start:stop:num[:scale]`` or ``path=v1,v2,...`` -> the fields of a GridAxis.
+
+    Raises ValueError with what was expected.
+    """
+    if "=" not in text:
+        raise ValueError(
+            f"expected path=start:stop:num[:lin|log] or path=v1,v2,... (got {text!r})"
+        )
+    path, spec = (s.strip() for s in text.split("=", 1))
+    if not spec:
+        raise ValueError(f"no values after '=' in {text!r}")
+    quoted = spec[:1] in ("'", '"')
+    parts = spec.split(":")
+    if not quoted and "," not in spec and len(parts) >= 2:
+        if len(parts) not in (3, 4) or not all(_NUM.match(p.strip()) for p in parts[:2]):
+            raise ValueError(
+                f"a range is start:stop:num or start:stop:num:lin|log, got {spec!r} "
+                "(quote a single value that contains ':', e.g. '\"1:40\"')"
+            )
+        start, stop = float(parts[0]), float(parts[1])
+        num_s = parts[2].strip()
+        if not re.fullmatch(r"\d+", num_s):
+            raise ValueError(f"the number of values must be a positive integer, got {num_s!r}")
+        scale = parts[3].strip().lower() if len(parts) == 4 else "lin"
+        if scale not in ("lin", "log"):
+            raise ValueError(f"the spacing must be 'lin' or 'log', got {parts[3]!r}")
+        return {"path": path, "start": start, "stop": stop, "num": int(num_s), "scale": scale}
+    items = [s for s in spec.split(",")] if not quoted else [spec]
+    if any(not s.strip() for s in items):
+        raise ValueError(f"empty item in the list {spec!r}")
+    return {"path": path, "values": [_toml_value(s) for s in items]}
+
+
+def _axis_faults(exc: ValidationError, source: str, text: str) -> list[Fault]:
+    out = []
+    for f in validation_faults(exc, source):
+        out.append(Fault(source, text, f.message if not f.path else f"{f.path}: {f.message}"))
+    return out
+
+
+def parse_axis(text: str, source: str = "--grid") -> GridAxis:
+    """One ``--grid`` string as a :class:`GridAxis` (CaseError naming the string)."""
+    try:
+        return GridAxis.model_validate(text)
+    except ValidationError as exc:
+        raise CaseError(_axis_faults(exc, source, text)) from None
+
+
+def axis_values(axis: GridAxis) -> list[Value]:
+    """The values of one axis, in order (a log range is geometric, endpoints exact)."""
+    if axis.values is not None:
+        return list(axis.values)
+    assert axis.start is not None and axis.stop is not None and axis.num is not None
+    if axis.num == 1:
+        return [float(axis.start)]
+    if axis.scale == "log":
+        vals = np.geomspace(axis.start, axis.stop, axis.num)
+    else:
+        vals = np.linspace(axis.start, axis.stop, axis.num)
+    out = [float(v) for v in vals]
+    out[0], out[-1] = float(axis.start), float(axis.stop)
+    return out
+
+
+# --------------------------------------------------------------------------- schema paths
+
+
+def _submodel(ann: Any) -> type[BaseModel] | None:
+    if isinstance(ann, type) and issubclass(ann, BaseModel):
+        return ann
+    for arg in getattr(ann, "__args__", ()) or ():
+        m = _submodel(arg)
+        if m is not None:
+            return m
+    return None
+
+
+def _unit(description: str | None) -> str:
+    """The unit suffix of a field from its description ('..., N·m/rad; K_b' -> 'N_m_rad')."""
+    if not description:
+        return ""
+    head = re.sub(r"\([^)]*\)", "", description.split(";")[0]).strip()
+    cand = head.rsplit(",", 1)[-1].strip() if "," in head else ""
+    return _UNITS.get(cand, "")
+
+
+def check_path(path: str, source: str = "grid") -> str:
+    """Check that ``path`` names a sweepable case key; return its unit suffix ('' if none)."""
+    parts = path.split(".")
+    if parts[0] in _FIXED_TABLES:
+        raise CaseError([Fault(source, path, f"[{parts[0]}] cannot be swept")])
+    model: type[BaseModel] = Case
+    for i, part in enumerate(parts):
+        fields = model.model_fields
+        by_alias = {f.alias: n for n, f in fields.items() if f.alias}
+        name = part if part in fields else by_alias.get(part)
+        table = ".".join(parts[:i]) or "top level"
+        if name is None:
+            known = sorted([*fields, *by_alias])
+            close = difflib.get_close_matches(part, known, n=1, cutoff=0.6)
+            hint = f"; did you mean {close[0]!r}?" if close else ""
+            raise CaseError([Fault(source, path, f"unknown key {part!r} in [{table}]{hint} "
+                                   f"(known keys: {', '.join(known)})")])
+        fld = fields[name]
+        sub = _submodel(fld.annotation)
+        last = i == len(parts) - 1
+        if last:
+            if sub is not None:
+                raise CaseError([Fault(source, path, "is a table: sweep one of its keys")])
+            return _unit(fld.description)
+        if sub is None:
+            raise CaseError([Fault(source, path, f"{'.'.join(parts[: i + 1])} is not a table")])
+        model = sub
+    raise AssertionError("unreachable")  # pragma: no cover
+
+
+def column_name(path: str, unit: str) -> str:
+    """CSV column of a swept parameter: the case path with its unit, e.g. 'truck.K_b_N_m_rad'."""
+    return f"{path}_{unit}" if unit else path
+
+
+# --------------------------------------------------------------------------- grid
+
+
+@dataclass
+class Grid:
+    """The axes of a sweep and its points (each a ``{dotted path: value}`` dict)."""
+
+    axes: list[GridAxis]
+    mode: Mode
+    values: list[list[Value]]
+    points: list[dict[str, Value]]
+    units: list[str] = field(default_factory=list)
+
+    @property
+    def paths(self) -> list[str]:
+        return [a.path for a in self.axes]
+
+    @property
+    def columns(self) -> list[str]:
+        return [column_name(p, u) for p, u in zip(self.paths, self.units, strict=True)]
+
+    @property
+    def shape(self) -> tuple[int, ...]:
+        if self.mode == "zip":
+            return (len(self.points),)
+        return tuple(len(v) for v in self.values)
+
+    def __len__(self) -> int:
+        return len(self.points)
+
+    def definition(self) -> dict[str, Any]:
+        """The grid as recorded in ``sweep.json``."""
+        return {
+            "mode": self.mode,
+            "shape": list(self.shape),
+            "n_points": len(self.points),
+            "axes": [
+                {
+                    "path": a.path, "column": c, "unit": u or "-", "scale": a.scale,
+                    **({"values": list(a.values)} if a.values is not None else
+                       {"start": a.start, "stop": a.stop, "num": a.num}),
+                    "points": v,
+                }
+                for a, c, u, v in zip(self.axes, self.columns, self.units, self.values, strict=True)
+            ],
+        }
+
+
+def point_key(point: dict[str, Value]) -> str:
+    """A stable identity of a point (checkpoint matching)."""
+    return json.dumps(point, sort_keys=True, separators=(",", ":"))
+
+
+def build_grid(axes: Sequence[GridAxis], mode: Mode = "product", source: str = "grid") -> Grid:
+    """Points of ``axes``: full factorial (last axis fastest) or zipped (equal lengths)."""
+    if not axes:
+        raise CaseError([Fault(source, "", "no grid: give --grid path=... or a [sweep] grid")])
+    seen: set[str] = set()
+    for a in axes:
+        if a.path in seen:
+            raise CaseError([Fault(source, a.path, "parameter swept twice")])
+        seen.add(a.path)
+    units = [check_path(a.path, source) for a in axes]
+    values = [axis_values(a) for a in axes]
+    paths = [a.path for a in axes]
+    if mode == "zip":
+        lengths = {a.path: len(v) for a, v in zip(axes, values, strict=True)}
+        if len(set(lengths.values())) > 1:
+            shown = ", ".join(f"{p}: {n}" for p, n in lengths.items())
+            raise CaseError([Fault(source, "mode", f"zip needs axes of equal length ({shown})")])
+        combos: Iterable[tuple[Value, ...]] = zip(*values, strict=True)
+    elif mode == "product":
+        combos = itertools.product(*values)
+    else:
+        raise CaseError([Fault(source, "mode", "expected 'product' or 'zip'", mode)])
+    points = [dict(zip(paths, c, strict=True)) for c in combos]
+    return Grid(list(axes), mode, values, points, units)
+
+
+def grid_for(
+    case: Case, grid_texts: Sequence[str] = (), mode: Mode | None = None
+) -> Grid:
+    """The grid of a run: ``--grid`` strings if any (they replace ``[sweep] grid``), else the
+    case's ``[sweep]``; ``mode`` overrides the case's mode."""
+    sweep = case.sweep or Sweep()
+    if grid_texts:
+        faults: list[Fault] = []
+        axes = []
+        for t in grid_texts:
+            try:
+                axes.append(parse_axis(t))
+            except CaseError as exc:
+                faults.extend(exc.faults)
+        if faults:
+            raise CaseError(faults)
+        source = "--grid"
+    else:
+        axes = list(sweep.grid)
+        source = "[sweep] grid"
+    return build_grid(axes, mode or sweep.mode, source)
+
+
+# --------------------------------------------------------------------------- points -> cases
+
+
+def _set(node: dict[str, Any], keys: list[str], value: Any) -> None:
+    for k in keys[:-1]:
+        nxt = node.get(k)
+        if not isinstance(nxt, dict):
+            nxt = {} if nxt is None else nxt
+            node[k] = nxt
+        node = nxt
+    node[keys[-1]] = value
+
+
+def apply_point(base: Case, point: dict[str, Any]) -> Case:
+    """``base`` with the point's values set, validated (ValidationError on a bad point).
+
+    Only the tables the point touches are re-validated; the others are reused as they are.
+    """
+    data: dict[str, Any] = {name: getattr(base, name) for name in Case.model_fields}
+    touched: dict[str, dict[str, Any]] = {}
+    for path, value in point.items():
+        top, *rest = path.split(".")
+        if top not in touched:
+            sec = getattr(base, top)
+            touched[top] = sec.model_dump(by_alias=True) if sec is not None else {}
+        if rest:
+            _set(touched[top], rest, value)
+        else:  # pragma: no cover - check_path refuses bare tables
+            touched[top] = value
+    data.update(touched)
+    return Case.model_validate(data)
+
+
+def describe_point(index: int, point: dict[str, Any]) -> str:
+    vals = ", ".join(f"{k}={v!r}" for k, v in point.items())
+    return f"sweep point {index} ({vals})"
+
+
+def point_faults(file: str, index: int, point: dict[str, Any], exc: ValidationError) -> list[Fault]:
+    where = f"{file} [{describe_point(index, point)}]"
+    return [Fault(where, f.path, f.message, f.value) for f in validation_faults(exc, where)]
+
+
+def validate_points(
+    base: Case, points: Sequence[dict[str, Any]], file: str, max_faults: int = 20
+) -> list[Case]:
+    """Every point as a validated Case; CaseError listing the faults (first ``max_faults``)."""
+    cases: list[Case] = []
+    faults: list[Fault] = []
+    n_bad = 0
+    for i, p in enumerate(points):
+        try:
+            cases.append(apply_point(base, p))
+        except ValidationError as exc:
+            n_bad += 1
+            if len(faults) < max_faults:
+                faults.extend(point_faults(file, i, p, exc))
+    if n_bad:
+        if n_bad > 1 or len(faults) > max_faults:
+            faults = faults[:max_faults]
+            faults.append(Fault(file, "sweep", f"{n_bad} of {len(points)} grid points are invalid "
+                                "(nothing was run)"))
+        raise CaseError(faults)
+    return cases
+
+
+def sweep_sha256(base: Case, grid: Grid, analyses: Sequence[str]) -> str:
+    """Identity of a sweep: the resolved base case, the grid and the analyses."""
+    base_json = base.model_dump_json(by_alias=True, exclude={"sweep"})
+    payload = json.dumps(
+        {"base": base_json, "grid": [point_key(p) for p in grid.points], "analyses": list(analyses)},
+        sort_keys=True,
+    )
+    return hashlib.sha256(payload.encode("utf-8")).hexdigest()
+
+
+def is_numeric(values: Sequence[Any]) -> bool:
+    return all(
+        isinstance(v, (int, float)) and not isinstance(v, bool) and math.isfinite(v)
+        for v in values
+    )
