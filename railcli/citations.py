@@ -19,4 +19,52 @@ CITATIONS: dict[str, str] = {
         "S. Iwnicki (ed.), The Manchester Benchmarks for Rail Vehicle Simulation, Vehicle System "
         "Dynamics 30 (1998) 295-313."
     ),
+    "kalker1990": (
+        "J.J. Kalker, Three-Dimensional Elastic Bodies in Rolling Contact, Kluwer, Dordrecht, "
+        "1990 (Table E.3: linear creep coefficients)."
+    ),
+    "kalker1982": (
+        "J.J. Kalker, A fast algorithm for the simplified theory of rolling contact, Vehicle "
+        "System Dynamics 11 (1982) 1-13 (FASTSIM)."
+    ),
+    "vermeulen1964": (
+        "P.J. Vermeulen, K.L. Johnson, Contact of nonspherical elastic bodies transmitting "
+        "tangential forces, J. Appl. Mech. 31 (1964) 338-340."
+    ),
+    "shen1983": (
+        "Z.Y. Shen, J.K. Hedrick, J.A. Elkins, A comparison of alternative creep force models "
+        "for rail vehicle dynamic analysis, Proc. 8th IAVSD Symposium, MIT, 1983."
+    ),
+    "polach1999": (
+        "O. Polach, A fast wheel-rail forces calculation computer code, Vehicle System "
+        "Dynamics 33 (suppl.) (1999) 728-739."
+    ),
+    "polach2005": (
+        "O. Polach, Creep forces in simulations of traction vehicles running on adhesion limit, "
+        "Wear 258 (2005) 992-1000."
+    ),
+    "johnson1985": "K.L. Johnson, Contact Mechanics, Cambridge University Press, 1985 (§4.2, Hertz).",
+    "vollebregt_contact": (
+        "E.A.H. Vollebregt, CONTACT: rolling and sliding contact (open source, m_hertz.f90: "
+        "Kalker Table E.3, Hertz by elliptic integrals)."
+    ),
+    "elkins_allen": (
+        "J.A. Elkins, R.A. Allen, wheel/rail wear index as work done in the contact patch, "
+        "F·ξ (thesis ref. [12]; eq 6.2)."
+    ),
+    "nadal1908": (
+        "M.J. Nadal, Théorie de la stabilité des locomotives, Part 2: mouvement de lacet, "
+        "Annales des Mines 10 (1896) 232 (single-wheel L/V limit (tan δ − μ)/(1 + μ tan δ))."
+    ),
+    "en15302": (
+        "EN 15302:2008+A1:2010, Railway applications - Method for determining the equivalent "
+        "conicity (Annex B integration / Klingel, Annex C regression, Annex F reference "
+        "combinations); reference data via criogenox (MIT)."
+    ),
+    "cooperrider_heller1977": (
+        "N.K. Cooperrider, R. Heller, wheel/rail contact geometry program WHRAILA "
+        "(thesis ref. [46], §2.2.2)."
+    ),
+    "uic510_2": "UIC 510-2 / EN 13715: wheel tread profile S1002 (piecewise definition).",
+    "en13674_1": "EN 13674-1: Vignole railway rails 46 kg/m and above (60E1 = UIC60 head).",
 }

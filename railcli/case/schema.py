@@ -208,8 +208,9 @@ class WheelRail(Section):
 
 
 class PolachParams(Section):
-    kA: float = _f(1.0, "Polach 2005 reduction in the adhesion area, -", gt=0, le=1)
-    kS: float = _f(0.4, "Polach 2005 reduction in the slip area, -", gt=0, le=1)
+    kA: float = _f(1.0, "Polach 2005 reduction in the adhesion area, - (1: Polach 1999)", gt=0, le=1)
+    kS: float = _f(1.0, "Polach 2005 reduction in the slip area, - (1: Polach 1999; dry 0.4)",
+                   gt=0, le=1)
     A: float = _f(0.4, "ratio μ∞/μ0 of limit to static friction, -", gt=0, le=1)
     B: NonNeg = _f(0.0, "friction decay with slip velocity, s/m (0: constant μ)")
 

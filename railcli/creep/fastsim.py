@@ -79,59 +79,73 @@ def fastsim(xi_x: ArrayLike, xi_y: ArrayLike, spin: ArrayLike, *, N: ArrayLike, 
     xi, eta, phi, N_, mu_, a_, b_, l1, l2, l3 = (v.reshape(-1, 1) for v in args)
     if np.any(N_ < 0) or np.any(~(a_ > 0)) or np.any(~(b_ > 0)):
         raise ValueError("FASTSIM needs N >= 0 and positive semi-axes")
+    if return_field or xi.shape[0] <= _CHUNK:
+        out = _march(xi, eta, phi, N_, mu_, a_, b_, l1, l2, l3, nx, ny, return_field)
+    else:  # chunks keep the working arrays in cache
+        parts = [_march(*(v[i:i + _CHUNK] for v in (xi, eta, phi, N_, mu_, a_, b_, l1, l2, l3)),
+                        nx, ny, False) for i in range(0, xi.shape[0], _CHUNK)]
+        out = tuple(np.concatenate(p) for p in zip(*parts, strict=True))
+    Fx, Fy, Mz = out[:3]
+    res = [Fx.reshape(shape), Fy.reshape(shape), Mz.reshape(shape)]
+    if return_field:
+        fshape = (*shape, ny, nx)
+        res += [v.reshape(fshape) for v in out[3:]]
+    return FastsimResult(*res)
+
+
+_CHUNK = 512
+
+
+def _march(xi, eta, phi, N_, mu_, a_, b_, l1, l2, l3, nx: int, ny: int, keep: bool):
+    """Strip marching for K contacts (column arrays of shape (K, 1))."""
     dy = 2.0 * b_ / ny                                            # (K, 1)
     yj = -b_ + (np.arange(ny) + 0.5) * dy                         # (K, ny) strip centres
     aj = a_ * np.sqrt(1.0 - (yj / b_) ** 2)                       # strip half-length
     dx = 2.0 * aj / nx
-    # element centres, from the leading edge x = +aj to the trailing edge x = -aj
-    xk = aj[..., None] - (np.arange(nx) + 0.5) * dx[..., None]     # (K, ny, nx)
-    shape_p = (aj[..., None] ** 2 - xk**2) / a_[..., None] ** 2    # 1 - x²/a² - y²/b²
-    w = (dx * dy)[..., None]
+    # midpoint sum of the pressure shape 1 - x²/a² - y²/b² = (aj² - x²)/a² over the ellipse
+    total = np.sum((4.0 * aj**3 / 3.0 + aj * dx**2 / 6.0) * dy, axis=1, keepdims=True) / a_**2
     with np.errstate(invalid="ignore", divide="ignore"):
-        scale = np.where(N_ > 0, N_ / np.sum(shape_p * w, axis=(1, 2))[:, None], 0.0)
-    bound = mu_[..., None] * scale[..., None] * shape_p           # μ p_z at the centres
+        cbound = np.where(N_ > 0, mu_ * N_ / total, 0.0) / a_**2    # μ p_z = cbound (aj² - x²)
     inv1, inv2 = 1.0 / l1, 1.0 / l2
     finite3 = np.isfinite(l3)
     inv3 = np.where(finite3, 1.0 / np.where(finite3, l3, 1.0), 0.0)
     sx = xi * inv1 - phi * yj * inv3                               # (K, ny), constant on a strip
     eta2 = eta * inv2
     phi3 = phi * inv3
+    w = dx * dy
+    aj2 = aj**2
     px = np.zeros_like(yj)
     py = np.zeros_like(yj)
-    Fx = np.zeros(xi.shape[0])
-    Fy = np.zeros_like(Fx)
-    Mz = np.zeros_like(Fx)
-    keep = return_field
+    Sx = np.zeros_like(yj)
+    Sy = np.zeros_like(yj)
+    Sm = np.zeros_like(yj)
     if keep:
-        PX = np.zeros(xk.shape)
-        PY = np.zeros(xk.shape)
-        SL = np.zeros(xk.shape, bool)
+        fields = [np.zeros((*yj.shape, nx)) for _ in range(5)]
+        SL = np.zeros((*yj.shape, nx), bool)
     x_prev = aj
     for i in range(nx):
-        x_i = xk[:, :, i]
+        x_i = aj - (i + 0.5) * dx
         h = x_prev - x_i                                           # dx/2 first, then dx
         px = px - h * sx
-        py = py - h * (eta2 + phi3 * 0.5 * (x_prev + x_i))         # exact for the linear slip
+        py = py - h * (eta2 + phi3 * (0.5 * (x_prev + x_i)))       # exact for the linear slip
         x_prev = x_i
-        g = bound[:, :, i]
+        g = cbound * (aj2 - x_i * x_i)
         mag = np.hypot(px, py)
         over = mag > g
         if over.any():
             f = np.where(over, g / np.where(over, mag, 1.0), 1.0)
             px = px * f
             py = py * f
-        wi = w[:, :, 0]
-        Fx += np.sum(wi * px, axis=1)
-        Fy += np.sum(wi * py, axis=1)
-        Mz += np.sum(wi * (x_i * py - yj * px), axis=1)
+        Sx += px
+        Sy += py
+        Sm += x_i * py
         if keep:
-            PX[:, :, i] = px
-            PY[:, :, i] = py
+            for arr, v in zip(fields, (x_i, yj, px, py, g), strict=True):
+                arr[:, :, i] = v
             SL[:, :, i] = over
-    res = [Fx.reshape(shape), Fy.reshape(shape), Mz.reshape(shape)]
+    Fx = np.sum(w * Sx, axis=1)
+    Fy = np.sum(w * Sy, axis=1)
+    Mz = np.sum(w * (Sm - yj * Sx), axis=1)
     if keep:
-        fshape = (*shape, ny, nx)
-        yk = np.broadcast_to(yj[..., None], xk.shape)
-        res += [xk.reshape(fshape), yk.reshape(fshape), PX.reshape(fshape), PY.reshape(fshape),
-                bound.reshape(fshape), SL.reshape(fshape)]
-    return FastsimResult(*res)
+        return (Fx, Fy, Mz, *fields, SL)
+    return Fx, Fy, Mz

@@ -9,8 +9,11 @@ trailing axles (§3.6).  Every analysis (eigen, curving, trade-off) builds its m
 from __future__ import annotations
 
 import dataclasses
+from collections.abc import Sequence
 from dataclasses import dataclass
-from typing import TYPE_CHECKING
+from typing import TYPE_CHECKING, Any
+
+import numpy as np
 
 from railcli.model.suspension import resolve_primary
 
@@ -90,6 +93,9 @@ class ModelParameters:
     f11_trail_factor: float
     # loads
     N_w: float
+    #: f11 multiplier of the leading axle: 0 for a UW truck run in reverse (its independently
+    #: rotating wheelset then leads, §3.4)
+    f11_lead_factor: float = 1.0
 
     @property
     def W_A(self) -> float:
@@ -118,9 +124,11 @@ class ModelParameters:
 
             f11, f22, f23, f33 = coefficients_from_case(case)
         K_x1, K_x2, a_s = p.K_x1, p.K_x2, p.a_s
-        if t.direction == "reverse" and not t.switched_dampers:
+        switched = t.switched_dampers and t.type in ("CD", "USD")
+        if t.direction == "reverse" and not switched:
             # Running backwards, the stiff axle leads; switched dampers (Fig 3.9) restore the
-            # soft leading axle, so with them the truck behaves as in forward running.
+            # soft leading axle, so with them the truck behaves as in forward running.  Only a
+            # truck that has primary yaw dampers (CD, USD) can switch them.
             K_x1, K_x2, a_s = K_x2, K_x1, -a_s
         return cls(
             truck_type=t.type,
@@ -137,6 +145,132 @@ class ModelParameters:
             r0=wr.r0, lam=wr.conicity, delta0=wr.delta0, Delta=wr.Delta, Gamma=wr.Gamma,
             flange_clearance=wr.flange_clearance,
             f11=f11, f22=f22, f23=f23, f33=f33, mu=cr.mu,
-            f11_trail_factor=0.0 if t.type == "UW" else 1.0,
+            # UW: the independently rotating wheelset is the trailing one in forward running and
+            # the leading one in reverse (no switch can change which axle has IRW wheels).
+            f11_trail_factor=0.0 if t.type == "UW" and t.direction == "forward" else 1.0,
+            f11_lead_factor=0.0 if t.type == "UW" and t.direction == "reverse" else 1.0,
             N_w=v.wheel_load,
         )
+
+
+class ParameterBatch:
+    """Many design points of one truck type, for vectorized assembly (design sweeps).
+
+    Every thesis symbol reads as an attribute, exactly as on :class:`ModelParameters`: a float when
+    all points share it, else a 1-D array of length ``n``.  Build it with :meth:`stack` from
+    ``ModelParameters`` objects (each from ``from_case``) or with :meth:`generalized`, which varies
+    K_b, K_s, a_s over a base and re-derives the physical primary stiffnesses (eqs 3.7, 3.10) with
+    array arithmetic.
+    """
+
+    #: fields that must agree across a batch (they select the model's structure)
+    STRUCTURAL = ("truck_type", "direction", "switched_dampers")
+
+    def __init__(self, base: ModelParameters, n: int, arrays: dict[str, np.ndarray] | None = None):
+        self.base = base
+        self.n = int(n)
+        self.arrays = {k: np.asarray(v, dtype=float) for k, v in (arrays or {}).items()}
+        for k, v in self.arrays.items():
+            if v.shape != (self.n,):
+                raise ValueError(f"batch field {k!r} has shape {v.shape}, expected ({self.n},)")
+
+    def __getattr__(self, name: str):  # noqa: ANN204
+        arrays = self.__dict__.get("arrays", {})
+        if name in arrays:
+            return arrays[name]
+        return getattr(self.__dict__["base"], name)
+
+    def __len__(self) -> int:
+        return self.n
+
+    @property
+    def W_A(self):  # noqa: ANN201
+        return 2.0 * self.N_w
+
+    @property
+    def has_damper(self) -> bool:
+        return self.base.has_damper
+
+    def point(self, i: int) -> ModelParameters:
+        """Design point ``i`` as a plain :class:`ModelParameters`."""
+        return self.base.replace(**{k: float(v[i]) for k, v in self.arrays.items()})
+
+    @classmethod
+    def stack(cls, params: Sequence[ModelParameters]) -> ParameterBatch:
+        """Stack design points that share truck type, direction and damper switching."""
+        params = list(params)
+        if not params:
+            raise ValueError("an empty batch")
+        base = params[0]
+        for name in cls.STRUCTURAL:
+            vals = {getattr(p, name) for p in params}
+            if len(vals) > 1:
+                raise ValueError(f"a batch must share {name}; got {sorted(map(str, vals))}")
+        arrays: dict[str, np.ndarray] = {}
+        for f in dataclasses.fields(ModelParameters):
+            if f.name in cls.STRUCTURAL:
+                continue
+            vals = [getattr(p, f.name) for p in params]
+            if all(v == vals[0] for v in vals):
+                continue
+            if any(v is None for v in vals):
+                raise ValueError(f"{f.name} is missing on some design points of the batch")
+            arrays[f.name] = np.array(vals, dtype=float)
+        return cls(base, len(params), arrays)
+
+    @classmethod
+    def generalized(
+        cls, base: ModelParameters, *, K_b: Any, K_s: Any, a_s: Any = None, **others: Any
+    ) -> ParameterBatch:
+        """Vary the generalized primary (K_b, K_s, a_s) and any other symbol over a base.
+
+        K_b, K_s, a_s are the case's (forward-running) values; ``direction = "reverse"`` of the base
+        is applied as in :meth:`ModelParameters.from_case`.
+
+        Framed trucks (C, CD, US, USD): K_x1, K_x2 by eqs 3.7(a,b), K_py by eq 3.10 (points
+        beyond the shear limit 3.11 get K_py = nan and come out as nan critical speeds).  R, UW:
+        K_px = (K_b - k_b)/d_p², and the inter-axle k_s takes the shear the frame does not give
+        (all of it when the base has no K_py).
+        """
+        arrs = {k: np.atleast_1d(np.asarray(v, dtype=float)) for k, v in others.items()}
+        arrs["K_b"] = np.atleast_1d(np.asarray(K_b, dtype=float))
+        arrs["K_s"] = np.atleast_1d(np.asarray(K_s, dtype=float))
+        swapped = base.direction == "reverse" and not (
+            base.switched_dampers and base.truck_type in ("CD", "USD")
+        )
+        if a_s is None:  # the case's (forward-running) a_s; from_case stored it swapped
+            a_s = -base.a_s if swapped else base.a_s
+        arrs["a_s"] = np.atleast_1d(np.asarray(a_s, dtype=float))
+        shape = np.broadcast_shapes(*(v.shape for v in arrs.values()))
+        if len(shape) != 1:
+            raise ValueError("generalized batch fields must be scalars or 1-D arrays")
+        arrs = {k: np.broadcast_to(v, shape).astype(float) for k, v in arrs.items()}
+        n = shape[0]
+        get = lambda k: arrs.get(k, np.full(n, getattr(base, k) if getattr(base, k) is not None else np.nan))  # noqa: E731
+        Kb, Ks, a, b, dp = get("K_b"), get("K_s"), get("a_s"), get("b"), get("d_p")
+        if base.truck_type in ("C", "CD", "US", "USD"):
+            with np.errstate(divide="ignore", invalid="ignore"):
+                ok = (np.abs(a) < b) & (Kb - Ks * (b**2 - a**2) > 0)
+                arrs["K_x1"] = np.where(ok, b * Kb / (dp**2 * (b + a)), np.nan)
+                arrs["K_x2"] = np.where(ok, b * Kb / (dp**2 * (b - a)), np.nan)
+                arrs["K_py"] = np.where(ok, Ks * Kb / (Kb - Ks * (b**2 - a**2)), np.nan)
+            arrs["k_b"] = np.zeros(n)
+            arrs["k_s"] = np.zeros(n)
+        else:
+            kb_i = get("k_b")
+            kpx = (Kb - kb_i) / dp**2
+            arrs["K_x1"] = kpx
+            arrs["K_x2"] = kpx.copy()
+            kpy = get("K_py")
+            if np.all(np.isnan(kpy)):
+                arrs["k_s"] = Ks.copy()
+                arrs.pop("K_py", None)
+            else:
+                frame = kpy * 2 * kpx * dp**2 / (2 * b**2 * kpy + 2 * kpx * dp**2)
+                arrs["k_s"] = np.where(Ks - frame >= 0, Ks - frame, np.nan)
+            arrs["a_s"] = np.zeros(n)
+        if swapped:
+            # the same swap as from_case: the stiff axle leads
+            arrs["K_x1"], arrs["K_x2"] = arrs["K_x2"], arrs["K_x1"]
+            arrs["a_s"] = -arrs["a_s"]
+        return cls(base, n, arrs)

@@ -42,6 +42,7 @@ _UNITS = {
     "m/s": "m_s", "s": "s", "s/m": "s_m", "Pa": "Pa", "deg": "deg", "degrees": "deg",
     "Hz": "hz", "-": "",
 }
+_PATH = re.compile(r"^[A-Za-z_][A-Za-z0-9_]*(\.[A-Za-z_][A-Za-z0-9_]*)+$")
 _NUM = re.compile(r"^[+-]?(\d+\.?\d*|\.\d+)([eE][+-]?\d+)?$")
 
 
@@ -66,6 +67,8 @@ def parse_axis_text(text: str) -> dict[str, Any]:
             f"expected path=start:stop:num[:lin|log] or path=v1,v2,... (got {text!r})"
         )
     path, spec = (s.strip() for s in text.split("=", 1))
+    if not _PATH.match(path):
+        raise ValueError(f"expected a dotted case path such as truck.K_b before '=', got {path!r}")
     if not spec:
         raise ValueError(f"no values after '=' in {text!r}")
     quoted = spec[:1] in ("'", '"')
@@ -135,16 +138,16 @@ def _submodel(ann: Any) -> type[BaseModel] | None:
 
 
 def _unit(description: str | None) -> str:
-    """The unit suffix of a field from its description ('..., N·m/rad; K_b' -> 'N_m_rad')."""
+    """The unit of a field from its description ('..., N·m/rad; K_b' -> 'N·m/rad'; '' if none)."""
     if not description:
         return ""
     head = re.sub(r"\([^)]*\)", "", description.split(";")[0]).strip()
     cand = head.rsplit(",", 1)[-1].strip() if "," in head else ""
-    return _UNITS.get(cand, "")
+    return cand if _UNITS.get(cand) else ""
 
 
 def check_path(path: str, source: str = "grid") -> str:
-    """Check that ``path`` names a sweepable case key; return its unit suffix ('' if none)."""
+    """Check that ``path`` names a sweepable case key; return its unit ('' if none)."""
     parts = path.split(".")
     if parts[0] in _FIXED_TABLES:
         raise CaseError([Fault(source, path, f"[{parts[0]}] cannot be swept")])
@@ -175,7 +178,8 @@ def check_path(path: str, source: str = "grid") -> str:
 
 def column_name(path: str, unit: str) -> str:
     """CSV column of a swept parameter: the case path with its unit, e.g. 'truck.K_b_N_m_rad'."""
-    return f"{path}_{unit}" if unit else path
+    suffix = _UNITS.get(unit, "")
+    return f"{path}_{suffix}" if suffix else path
 
 
 # --------------------------------------------------------------------------- grid

@@ -31,13 +31,42 @@ class LinearCurvingOptions(_CurvatureRange):
     )
     saturation: bool = Field(True, description="saturate creep forces ([creep] law)")
     curvature_max_deg: float = Field(12.0, gt=0, description="last curvature, degrees")
+    gravitational_stiffness: bool | None = Field(
+        None, description="contact-angle terms δ_o, Δ, Γ (eqs 2.47-2.49); default: as the "
+        "thesis' model (off for 'truck', eqs 4.2-4.3; on for 'halfcar', C-70..C-73)")
+    spin_creep: bool | None = Field(
+        None, description="spin creep terms f23, f33 (eqs 2.25, 2.28); default as above")
+    centre_plate_breakaway: bool = Field(
+        True, description="secondary yaw moment limited to the break-away torque T_spsi "
+        "(C-55, C-56; halfcar only)")
+    frame_K_py: float = Field(
+        3.884e6, gt=0, description="lateral primary stiffness per axlebox joining frame and "
+        "wheelsets of R/UW trucks in the half car when [truck] K_py is not given, N/m (CHOSEN: "
+        "Manchester benchmark vehicle); the rest of K_s is inter-axle k_s")
 
 
 class NonlinearCurvingOptions(_CurvatureRange):
     eval_curvature_deg: float = Field(
         12.0, gt=0, description="curvature whose results go into run.json, degrees"
     )
-    tolerance: float = Field(1e-9, gt=0, description="residual tolerance (relative)")
+    tolerance: float = Field(
+        1e-9, gt=0, description="residual tolerance, relative to the static wheel load"
+    )
+    attitude_curvature_deg: float = Field(
+        10.0, gt=0, description="curvature of the curving-attitude plot (Figs 6.1-6.2), degrees"
+    )
+    flange_angle_deg: float = Field(
+        70.0, gt=0, lt=90,
+        description="flange angle when the case has no profiles (AAR 1:20, Fig 2.3), degrees",
+    )
+    max_step_halvings: int = Field(
+        8, ge=0, le=30, description="continuation step halvings before giving up"
+    )
+    compare: list[str] = Field(
+        default_factory=list,
+        description="other case files (relative to this one) solved on the same curvatures and "
+        "drawn on the same figures (Figs 6.3-6.8), grouped by Kalker fraction",
+    )
 
 
 class TradeoffOptions(Section):
@@ -48,6 +77,21 @@ class TradeoffOptions(Section):
     n_K_b: int = Field(40, ge=2, le=2000, description="grid points in K_b (log-spaced)")
     n_K_s: int = Field(40, ge=2, le=2000, description="grid points in K_s (log-spaced)")
     target_speed: float = Field(70.0, gt=0, description="design critical speed, m/s (Table 4.1)")
+    truck_types: list[Literal["C", "R", "US", "UW"]] = Field(
+        default_factory=lambda: ["C", "R", "US", "UW"],
+        description="truck types of the frontier plot (Figs 4.13, 4.14); the case's own type "
+        "is the one mapped on the K_b-K_s plane")
+    frontier_speeds: list[float] = Field(
+        default_factory=lambda: [30.0, 40.0, 50.0, 60.0, 70.0, 80.0, 90.0],
+        description="critical speeds of the frontier, m/s")
+    us_a_s: float | None = Field(
+        None, description="unsymmetric parameter of the US truck on the frontier, m (default: "
+        "the case's a_s if its truck is US, else 1.2 m)")
+    uw_K_s: float = Field(1e7, gt=0, description="shear stiffness of the UW truck's K_b line, "
+                          "N/m (§4.3: 'Simulations were done for K_s = 1e7 N/m')")
+    use_sweep_engine: bool = Field(
+        True, description="evaluate the critical-speed grid through railcli.sweep (else call "
+        "the eigen batch directly)")
 
     @model_validator(mode="after")
     def _range(self) -> TradeoffOptions:

@@ -15,7 +15,14 @@ class EigenOptions(Section):
     )
     speed_min: float = Field(1.0, gt=0, description="lowest speed of the sweep, m/s")
     speed_max: float = Field(150.0, gt=0, description="highest speed of the sweep, m/s")
-    n_speeds: int = Field(150, ge=2, le=100_000, description="speeds in the sweep (linear)")
+    n_speeds: int = Field(
+        150, ge=2, le=100_000, description="speeds of the eigenvalue table and plots (linear)"
+    )
+    n_bracket: int = Field(
+        32, ge=2, le=10_000,
+        description="speeds of the grid that brackets the critical and modal speeds (linear, "
+        "same in single runs and sweeps)",
+    )
     speed_tolerance: float = Field(
         0.01, gt=0, description="critical-speed refinement tolerance, m/s"
     )

@@ -13,6 +13,22 @@ class ContactGeometryOptions(Section):
     conicity_amplitudes_max: float = Field(
         0.010, gt=0, description="largest amplitude of the equivalent-conicity curve, m"
     )
+    conicity_amplitude_step: float = Field(
+        1e-4, gt=0, description="amplitude step of the equivalent-conicity curve, m"
+    )
+    two_point_tol: float = Field(
+        1e-4, ge=0, description="gap below which a second contact counts as two-point, m"
+    )
+    flange_angle: float = Field(
+        0.7853981633974483, gt=0, lt=1.5707963267948966,
+        description="contact angle at which flange contact starts (flangeway clearance), rad",
+    )
+
+    @model_validator(mode="after")
+    def _range(self) -> ContactGeometryOptions:
+        if self.y_step >= self.y_max:
+            raise ValueError(f"y_step ({self.y_step}) must be smaller than y_max ({self.y_max})")
+        return self
 
 
 class CreepOptions(Section):
@@ -22,7 +38,19 @@ class CreepOptions(Section):
     normal_load: float | None = Field(
         None, gt=0, description="normal load N, N (default: the static wheel load)"
     )
+    spin_with_lateral: float = Field(
+        0.3, ge=0, description="spin held while the lateral creepage is swept, 1/m"
+    )
+    map_creepage_x: float = Field(
+        0.002, ge=-1, le=1, description="longitudinal creepage of the FASTSIM map, -"
+    )
+    map_creepage_y: float = Field(
+        0.001, ge=-1, le=1, description="lateral creepage of the FASTSIM map, -"
+    )
+    map_spin: float = Field(0.2, description="spin creepage of the FASTSIM map, 1/m")
 
     @model_validator(mode="after")
     def _ok(self) -> CreepOptions:
+        if self.n_points % 2 == 0:
+            raise ValueError("n_points must be odd so that the curves pass through zero creepage")
         return self

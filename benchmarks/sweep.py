@@ -1,0 +1,103 @@
+"""Sweep engine benchmarks (plain script; prints figures).
+
+1. Two-axle truck critical-speed sweep (eigen, model = "truck", vectorized ``run_batch``) on one
+   core: points per second, end to end (validation of every point + evaluation + sweep.csv).
+   Target: >= 2000 points/s.
+2. 50 x 50 map of the 17-DOF car (eigen, model = "car") on 2 cores.  Target: < 60 s.
+3. Process-pool speed-up on 2 cores for an analysis that is not vectorized (the creep analysis,
+   ~25 ms per point).  Target: >= 1.7x.
+
+Run: ``python benchmarks/sweep.py [--quick]``.
+"""
+
+from __future__ import annotations
+
+import os
+
+for _v in ("OMP_NUM_THREADS", "OPENBLAS_NUM_THREADS", "MKL_NUM_THREADS"):
+    os.environ.setdefault(_v, "1")  # one BLAS thread per process: cores are counted by processes
+
+import argparse  # noqa: E402
+import sys  # noqa: E402
+import tempfile  # noqa: E402
+import time  # noqa: E402
+from pathlib import Path  # noqa: E402
+
+from railcli.analyses import registry  # noqa: E402
+from railcli.sweep.study import plan_sweep, run_sweep  # noqa: E402
+
+REPO = Path(__file__).resolve().parents[1]
+BASE = REPO / "cases" / "base" / "appendix_e.toml"
+
+
+def _case(tmp: Path, name: str, analysis: str, extra: str = "") -> Path:
+    p = tmp / f"{name}.toml"
+    p.write_text(
+        f'[case]\nname = "{name}"\nanalysis = ["{analysis}"]\nextends = "{BASE.as_posix()}"\n'
+        '[truck]\ntype = "R"\nK_b = 1.0e6\nK_s = 1.0e6\n'
+        "[output]\nplots = false\n" + extra, encoding="utf-8")
+    return p
+
+
+def _sweep(case: Path, grid: list[str], out: Path, jobs: int, **kw) -> tuple[float, object]:  # noqa: ANN003
+    t0 = time.perf_counter()
+    plan = plan_sweep(case, grid)
+    res = run_sweep(plan, out, jobs=jobs, **kw)
+    return time.perf_counter() - t0, res
+
+
+def truck_throughput(tmp: Path, n_side: int) -> None:
+    if not registry.available("eigen"):
+        print("1. truck critical-speed sweep: SKIPPED (railcli.analyses.eigen not available)")
+        return
+    cpus = os.sched_getaffinity(0)
+    os.sched_setaffinity(0, {min(cpus)})
+    try:
+        case = _case(tmp, "truck_map", "eigen", '[analysis.eigen]\nmodel = "truck"\n')
+        grid = [f"truck.K_b=1e5:1e8:{n_side}:log", f"truck.K_s=1e5:1e8:{n_side}:log"]
+        _sweep(case, ["truck.K_b=1e6,2e6"], tmp / "warm", 1)
+        wall, res = _sweep(case, grid, tmp / "t", 1)
+    finally:
+        os.sched_setaffinity(0, cpus)
+    n = res.n_points
+    print(f"1. truck critical-speed sweep, 1 core: {n} points in {wall:.2f} s = "
+          f"{n / wall:.0f} points/s end to end (target >= 2000); status {res.counts}")
+
+
+def car_map(tmp: Path, n_side: int) -> None:
+    if not registry.available("eigen"):
+        print("2. 17-DOF car map: SKIPPED (railcli.analyses.eigen not available)")
+        return
+    case = _case(tmp, "car_map", "eigen", '[analysis.eigen]\nmodel = "car"\n')
+    grid = [f"truck.K_b=1e5:1e8:{n_side}:log", f"truck.K_s=1e5:1e8:{n_side}:log"]
+    wall, res = _sweep(case, grid, tmp / "c", 2)
+    print(f"2. 17-DOF car {n_side} x {n_side} map, 2 cores: {wall:.1f} s "
+          f"({res.n_points / wall:.0f} points/s; target < 60 s for 50 x 50); status {res.counts}")
+
+
+def pool_speedup(tmp: Path, n: int) -> None:
+    case = _case(tmp, "creep_pool", "creep")
+    grid = [f"creep.mu=0.1:0.6:{n}"]
+    _sweep(case, ["creep.mu=0.3,0.4"], tmp / "warm", 1)
+    t1, r1 = _sweep(case, grid, tmp / "p1", 1)
+    t2, r2 = _sweep(case, grid, tmp / "p2", 2)
+    assert r1.counts == r2.counts
+    print(f"3. process pool, creep analysis (not vectorized), {n} points: 1 job {t1:.2f} s "
+          f"({t1 / n * 1e3:.1f} ms/point), 2 jobs {t2:.2f} s: speed-up {t1 / t2:.2f}x "
+          f"(target >= 1.7x on 2 cores)")
+
+
+def main() -> None:
+    ap = argparse.ArgumentParser()
+    ap.add_argument("--quick", action="store_true", help="smaller grids")
+    args = ap.parse_args()
+    print(f"python {sys.version.split()[0]}, cores available: {len(os.sched_getaffinity(0))}")
+    with tempfile.TemporaryDirectory() as d:
+        tmp = Path(d)
+        truck_throughput(tmp, 40 if args.quick else 100)
+        car_map(tmp, 20 if args.quick else 50)
+        pool_speedup(tmp, 60 if args.quick else 200)
+
+
+if __name__ == "__main__":
+    main()

@@ -1,0 +1,207 @@
+"""``analysis = "contact_geometry"``: rigid wheel/rail contact geometry from profiles.
+
+The role of WHRAILA in thesis §2.2.2 (Figs 2.2-2.3): contact table over ±y_max
+(:func:`railcli.contact.geometry.contact_table_from_case`), equivalent conicity by EN 15302
+Annex B (``tan_gamma_e``) and Annex C (``tan_gamma_e_regression``), the linearized λ, δ0, Δ, Γ
+of eqs 2.1-2.3 over ±``wheel_rail.fit_amplitude`` (Δ and Γ with the case's ``vehicle.a``, the
+half contact distance the linear models divide by) and the flangeway clearance.
+Signs: y positive toward the left rail, Δr = r_l − r_r, contact angles to the wheelset axle.
+"""
+
+from __future__ import annotations
+
+from pathlib import Path
+
+import numpy as np
+
+from railcli.analyses.base import AnalysisResult, AnalysisSpec, Figure, RunContext, Table
+from railcli.case.schema import Case
+from railcli.contact.conicity import equivalent_conicity, flange_clearance, linearize
+from railcli.contact.geometry import ContactTable, contact_table_from_case
+
+
+def _case_dir(ctx: RunContext) -> Path:
+    return ctx.case_path.parent if ctx.case_path is not None else Path.cwd()
+
+
+def _table_columns(t: ContactTable) -> dict[str, np.ndarray]:
+    mm = 1e3
+    return {
+        "y_mm": t.y * mm,
+        "r_left_mm": t.r_left * mm,
+        "r_right_mm": t.r_right * mm,
+        "delta_r_mm": t.delta_r * mm,
+        "delta_left_rad": t.delta_left,
+        "delta_right_rad": t.delta_right,
+        "roll_rad": t.roll,
+        "z_mm": t.z * mm,
+        "ycp_wheel_left_mm": t.ycp_wheel_left * mm,
+        "ycp_wheel_right_mm": t.ycp_wheel_right * mm,
+        "ycp_rail_left_mm": t.ycp_rail_left * mm,
+        "ycp_rail_right_mm": t.ycp_rail_right * mm,
+        "two_point_left": t.two_point_left,
+        "two_point_right": t.two_point_right,
+        "delta_track_left_rad": t.delta_track_left,
+        "delta_track_right_rad": t.delta_track_right,
+        "curvature_wheel_left_1_m": t.curvature_wheel_left,
+        "curvature_wheel_right_1_m": t.curvature_wheel_right,
+        "curvature_rail_left_1_m": t.curvature_rail_left,
+        "curvature_rail_right_1_m": t.curvature_rail_right,
+        "drr_over_2a": t.delta_r / (2 * t.a),
+        "half_delta_diff_rad": 0.5 * (t.delta_left - t.delta_right),
+    }
+
+
+def run(case: Case, ctx: RunContext) -> AnalysisResult:
+    opt = case.analysis.contact_geometry
+    table, paths = contact_table_from_case(case, _case_dir(ctx))
+    n_a = int(round(opt.conicity_amplitudes_max / opt.conicity_amplitude_step))
+    amps = np.arange(1, n_a + 1) * opt.conicity_amplitude_step
+    tg = equivalent_conicity(table, amps, "harmonic")
+    tg_reg = equivalent_conicity(table, amps, "regression")
+    lin = linearize(table, case.wheel_rail.fit_amplitude, a=case.vehicle.a)
+    clearance = flange_clearance(table, opt.flange_angle)
+    warnings = []
+    if np.isnan(tg).any():
+        warnings.append(
+            f"equivalent conicity undefined above {amps[~np.isnan(tg)][-1] * 1e3:.1f} mm "
+            "(motion leaves the table: raise y_max)" if (~np.isnan(tg)).any()
+            else "equivalent conicity undefined for every amplitude"
+        )
+    if np.isnan(clearance):
+        warnings.append("no flange contact within ±y_max: flange_clearance_mm is undefined")
+    tg3 = float(equivalent_conicity(table, [0.003], "harmonic")[0])
+    scalars = {
+        "conicity_fit": lin.conicity,
+        "delta0_rad": lin.delta0,
+        "Delta_fit": lin.Delta,
+        "Gamma_fit": lin.Gamma,
+        "fit_amplitude_mm": lin.fit_amplitude * 1e3,
+        "a_used_m": lin.a,
+        "contact_half_distance_m": table.a,
+        "flange_clearance_mm": clearance * 1e3,
+        "tan_gamma_e_3mm": tg3,
+        "r0_m": table.r0,
+        "two_point_positions": int(table.two_point_left.sum() + table.two_point_right.sum()),
+    }
+    return AnalysisResult(
+        analysis="contact_geometry",
+        scalars=scalars,
+        tables=[
+            Table("contact_geometry", _table_columns(table)),
+            Table("equivalent_conicity", {"amplitude_mm": amps * 1e3, "tan_gamma_e": tg,
+                                          "tan_gamma_e_regression": tg_reg}),
+        ],
+        warnings=warnings,
+        equations=["2.1", "2.2", "2.3"],
+        citations=["narayanaswamy1998", "cooperrider_heller1977", "en15302"],
+        solver={"method": "rigid vertical-gap search, Illinois roll iteration",
+                "sampling_m": 1e-4, "two_point_tol_m": opt.two_point_tol,
+                "flange_angle_rad": opt.flange_angle},
+        inputs=paths,
+        extra={"table": table},
+    )
+
+
+def plot_profiles(table: ContactTable, every: float = 2e-3):
+    """Figure: wheel and rail profiles with the contact points for y = 0, ±every, ... ."""
+    import matplotlib
+
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+
+    pl = table.placement
+    fig, axs = plt.subplots(1, 2, figsize=(12, 5), constrained_layout=True)
+    ys = table.y
+    pick = np.nonzero(np.isclose(np.mod(ys + 1e-9, every), 0, atol=2e-9))[0]
+    for ax, side, wheel, rail in ((axs[0], "right", pl["wheel_right"], pl["rail_right"]),
+                                  (axs[1], "left", pl["wheel_left"], pl["rail_left"])):
+        m = 1.0 if side == "left" else -1.0
+        ax.plot(m * (rail.offset + rail.s) * 1e3, rail.z * 1e3, "k-", lw=1.2, label="rail")
+        r0 = table.r0
+        Yw = m * (table.a_tape + wheel.s)
+        ax.plot(Yw * 1e3, (wheel.z) * 1e3 + 0.0, "b-", lw=1.0, label="wheel (y = 0, no roll)")
+        yw = getattr(table, f"ycp_wheel_{side}")[pick]
+        yr = getattr(table, f"ycp_rail_{side}")[pick]
+        zr = rail.profile.height(yr)
+        sc = ax.scatter(m * (rail.offset + yr) * 1e3, zr * 1e3, c=ys[pick] * 1e3, cmap="coolwarm",
+                        s=18, zorder=3, label="contact on rail")
+        ax.scatter(Yw[0] * 0 + m * (table.a_tape + yw) * 1e3, wheel.height(yw) * 1e3 + 8.0,
+                   c=ys[pick] * 1e3, cmap="coolwarm", marker="v", s=18, zorder=3,
+                   label="contact on wheel (shifted +8 mm)")
+        ax.set_title(f"{side} wheel / rail")
+        ax.set_xlabel("Y from track centre (mm)")
+        ax.set_ylabel("z (mm)")
+        ax.set_aspect("equal", adjustable="datalim")
+        ax.grid(alpha=0.3)
+        ax.legend(fontsize=7, loc="lower left")
+        _ = r0
+    fig.colorbar(sc, ax=axs, label="wheelset y (mm)")
+    return fig
+
+
+def plot(result: AnalysisResult, case: Case) -> list[Figure]:
+    import matplotlib
+
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+
+    c = result.table("contact_geometry").columns
+    y = np.asarray(c["y_mm"])
+    fig, axs = plt.subplots(2, 2, figsize=(12, 8), constrained_layout=True)
+    ax = axs[0, 0]
+    ax.plot(y, c["drr_over_2a"], label="(r_l − r_r) / 2a")
+    ax.plot(y, c["half_delta_diff_rad"], label="(δ_l − δ_r) / 2 (rad)")
+    ax.set_xlabel("wheelset lateral displacement y (mm)")
+    ax.set_title("geometric constraint functions (cf. thesis Fig 2.3)")
+    ax.legend()
+    ax = axs[0, 1]
+    ax.plot(y, c["delta_r_mm"], label="Δr = r_l − r_r (mm)")
+    ax.plot(y, c["roll_rad"] * 1e3, label="roll φ (mrad)")
+    tp = np.asarray(c["two_point_left"]) | np.asarray(c["two_point_right"])
+    if tp.any():
+        ax.plot(y[tp], np.asarray(c["delta_r_mm"])[tp], "r.", label="two-point contact")
+    ax.set_xlabel("y (mm)")
+    ax.legend()
+    ax = axs[1, 0]
+    ax.plot(y, c["ycp_wheel_left_mm"], label="left wheel")
+    ax.plot(y, c["ycp_wheel_right_mm"], label="right wheel")
+    ax.set_xlabel("y (mm)")
+    ax.set_ylabel("contact point on wheel from tape circle (mm)")
+    ax.legend()
+    e = result.table("equivalent_conicity").columns
+    ax = axs[1, 1]
+    ax.plot(e["amplitude_mm"], e["tan_gamma_e"], label="EN 15302 Annex B (integration)")
+    ax.plot(e["amplitude_mm"], e["tan_gamma_e_regression"], "--", label="Annex C (regression)")
+    ax.set_xlabel("amplitude ŷ (mm)")
+    ax.set_ylabel("tan γe")
+    ax.legend()
+    for a in axs.flat:
+        a.grid(alpha=0.3)
+    figs = [Figure("contact_functions", fig, "contact_geometry")]
+    figs.append(Figure("equivalent_conicity", _conicity_fig(e), "equivalent_conicity"))
+    table = result.extra.get("table")
+    if table is not None:
+        figs.append(Figure("contact_points", plot_profiles(table), "contact_geometry"))
+    return figs
+
+
+def _conicity_fig(e):
+    import matplotlib.pyplot as plt
+
+    fig, ax = plt.subplots(figsize=(6, 4), constrained_layout=True)
+    ax.plot(e["amplitude_mm"], e["tan_gamma_e"], label="Annex B (integration)")
+    ax.plot(e["amplitude_mm"], e["tan_gamma_e_regression"], "--", label="Annex C (regression)")
+    ax.set_xlabel("amplitude ŷ (mm)")
+    ax.set_ylabel("tan γe")
+    ax.grid(alpha=0.3)
+    ax.legend()
+    return fig
+
+
+SPEC = AnalysisSpec(
+    name="contact_geometry",
+    description="rigid wheel/rail contact geometry, equivalent conicity and eqs 2.1-2.3 fit",
+    run=run,
+    plot=plot,
+)

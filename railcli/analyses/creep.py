@@ -1,0 +1,201 @@
+"""``analysis = "creep"``: creep-force curves of every saturation law and a FASTSIM slip map.
+
+One contact: the case's coefficients (:func:`railcli.creep.coefficients.coefficients_from_case`)
+at the normal load N (option ``normal_load``, default the static wheel load), the case's μ.
+Curves (all laws, thesis eq 2.4 signs): Fx vs ξx, Fy vs ξy, Fy and Mz vs spin φ, the resultant
+for ξx = ξy (combined), Fy vs ξy with a constant spin.  Table ``creep_curves`` holds them;
+table ``fastsim_map`` the FASTSIM traction field of one contact (``map_*`` options).
+"""
+
+from __future__ import annotations
+
+import numpy as np
+
+from railcli.analyses.base import AnalysisResult, AnalysisSpec, Figure, RunContext, Table
+from railcli.case.schema import Case
+from railcli.creep.coefficients import coefficients_from_case, ellipse_from_case
+from railcli.creep.fastsim import fastsim, flexibilities
+from railcli.creep.kalker import shear_modulus
+from railcli.creep.laws import LAWS, creep_forces
+
+_SWEEPS = ("long", "lat", "spin", "comb", "latspin")
+
+
+def _contact(case: Case) -> dict:
+    opt = case.analysis.creep
+    N = float(opt.normal_load or case.vehicle.wheel_load)
+    f = coefficients_from_case(case, N)
+    a, b = ellipse_from_case(case, N)
+    cr = case.creep
+    return dict(N=N, mu=cr.mu, f11=float(f.f11), f22=float(f.f22), f23=float(f.f23),
+                f33=float(f.f33), a=float(a), b=float(b), G=float(shear_modulus(cr.E, cr.nu)),
+                nu=cr.nu)
+
+
+def run(case: Case, ctx: RunContext) -> AnalysisResult:
+    opt = case.analysis.creep
+    c = _contact(case)
+    n = opt.n_points
+    s = np.linspace(-opt.creepage_max, opt.creepage_max, n)
+    phi = np.linspace(-opt.spin_max, opt.spin_max, n)
+    z = np.zeros(n)
+    # (xi_x, xi_y, spin) of each sweep, stacked so every law is evaluated once for all points
+    sweeps = {
+        "long": (s, z, z),
+        "lat": (z, s, z),
+        "spin": (z, z, phi),
+        "comb": (s / np.sqrt(2), s / np.sqrt(2), z),
+        "latspin": (z, s, np.full(n, opt.spin_with_lateral)),
+    }
+    xx = np.concatenate([v[0] for v in sweeps.values()])
+    xy = np.concatenate([v[1] for v in sweeps.values()])
+    sp = np.concatenate([v[2] for v in sweeps.values()])
+    cols: dict[str, np.ndarray] = {"creepage": s, "spin_1_m": phi}
+    kw = {k: c[k] for k in ("N", "mu", "f11", "f22", "f23", "f33", "a", "b", "G", "nu")}
+    for law in LAWS:
+        F = creep_forces(law, xx, xy, sp, polach=case.creep.polach, fastsim=case.creep.fastsim,
+                         V=case.track.speed, **kw)
+        Fx, Fy, Mz = (np.split(v, len(sweeps)) for v in F)
+        i = {k: j for j, k in enumerate(sweeps)}
+        cols[f"{law}_Fx_long_N"] = Fx[i["long"]]
+        cols[f"{law}_Fy_lat_N"] = Fy[i["lat"]]
+        cols[f"{law}_Fy_spin_N"] = Fy[i["spin"]]
+        cols[f"{law}_Mz_spin_N_m"] = Mz[i["spin"]]
+        cols[f"{law}_F_comb_N"] = np.sign(s) * np.hypot(Fx[i["comb"]], Fy[i["comb"]])
+        cols[f"{law}_Fy_latspin_N"] = Fy[i["latspin"]]
+    p = case.creep.polach
+    if (p.kA, p.kS, p.B) != (1.0, 1.0, 0.0):  # also show Polach 1999 (kA = kS = 1, constant μ)
+        p99 = p.model_copy(update={"kA": 1.0, "kS": 1.0, "B": 0.0})
+        F = creep_forces("polach", xx, xy, sp, polach=p99, **kw)
+        Fx, Fy, Mz = (np.split(v, len(sweeps)) for v in F)
+        law = "polach_1999"
+        cols[f"{law}_Fx_long_N"] = Fx[i["long"]]
+        cols[f"{law}_Fy_lat_N"] = Fy[i["lat"]]
+        cols[f"{law}_Fy_spin_N"] = Fy[i["spin"]]
+        cols[f"{law}_Mz_spin_N_m"] = Mz[i["spin"]]
+        cols[f"{law}_F_comb_N"] = np.sign(s) * np.hypot(Fx[i["comb"]], Fy[i["comb"]])
+        cols[f"{law}_Fy_latspin_N"] = Fy[i["latspin"]]
+    # linear Kalker for reference
+    cols["kalker_Fx_long_N"] = -c["f11"] * s
+    cols["kalker_Fy_lat_N"] = -c["f22"] * s
+    cols["kalker_Fy_spin_N"] = -c["f23"] * phi
+    cols["kalker_Mz_spin_N_m"] = -c["f33"] * phi
+    # FASTSIM map of one contact
+    fs = case.creep.fastsim
+    L1, L2, L3 = flexibilities(c["a"], c["b"], c["f11"], c["f22"], c["f23"])
+    m = fastsim(opt.map_creepage_x, opt.map_creepage_y, opt.map_spin, N=c["N"], mu=c["mu"],
+                a=c["a"], b=c["b"], L1=L1, L2=L2, L3=L3, nx=fs.nx, ny=fs.ny, return_field=True)
+    slip_fraction = float(np.mean(m.slip))
+    map_table = Table("fastsim_map", {
+        "x_m": m.x.ravel(), "y_m": m.y.ravel(), "px_Pa": m.px.ravel(), "py_Pa": m.py.ravel(),
+        "traction_bound_Pa": m.bound.ravel(), "slip": m.slip.ravel().astype(int),
+    })
+    scalars = {
+        "normal_load_N": c["N"], "mu": c["mu"], "f11_N": c["f11"], "f22_N": c["f22"],
+        "f23_N_m": c["f23"], "f33_N_m2": c["f33"], "semi_axis_a_m": c["a"],
+        "semi_axis_b_m": c["b"], "peak_pressure_Pa": 1.5 * c["N"] / (np.pi * c["a"] * c["b"]),
+        "fastsim_map_Fx_N": float(m.Fx), "fastsim_map_Fy_N": float(m.Fy),
+        "fastsim_map_Mz_N_m": float(m.Mz), "fastsim_map_slip_fraction": slip_fraction,
+    }
+    return AnalysisResult(
+        analysis="creep", scalars=scalars,
+        tables=[Table("creep_curves", cols), map_table],
+        equations=["2.4", "2.19", "2.20", "2.21", "2.22", "D-1", "D-2", "D-3", "D-4", "D-5",
+                   "D-6", "D-7"],
+        citations=["narayanaswamy1998", "kalker1990", "kalker1982", "vermeulen1964", "shen1983",
+                   "polach1999", "polach2005", "johnson1985", "vollebregt_contact"],
+        solver={"fastsim_nx": fs.nx, "fastsim_ny": fs.ny, "coefficients": case.creep.source,
+                "kalker_fraction": case.creep.kalker_fraction},
+        extra={"map": m, "contact": c},
+    )
+
+
+_LABEL = {"vermeulen_johnson": "Vermeulen–Johnson (App. D)", "shen_hedrick_elkins": "Shen–Hedrick–Elkins",
+          "polach": "Polach (case kA, kS, A, B)", "polach_1999": "Polach 1999 (kA = kS = 1)",
+          "fastsim": "FASTSIM", "kalker": "linear Kalker"}
+_STYLE = {"vermeulen_johnson": "-", "shen_hedrick_elkins": "--", "polach": "-.",
+          "polach_1999": (0, (5, 1, 1, 1, 1, 1)), "fastsim": ":", "kalker": "-"}
+
+
+def plot(result: AnalysisResult, case: Case) -> list[Figure]:
+    import matplotlib
+
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+
+    t = result.table("creep_curves").columns
+    c = result.extra["contact"]
+    muN = c["mu"] * c["N"]
+    s = np.asarray(t["creepage"]) * 1e3
+    phi = np.asarray(t["spin_1_m"])
+    fig, axs = plt.subplots(2, 3, figsize=(14, 8), constrained_layout=True)
+    panels = [
+        (axs[0, 0], s, "Fx_long_N", "ξx (‰)", "Fx / μN", "longitudinal"),
+        (axs[0, 1], s, "Fy_lat_N", "ξy (‰)", "Fy / μN", "lateral"),
+        (axs[0, 2], s, "F_comb_N", "creepage magnitude, ξx = ξy (‰)", "|F| / μN (signed)",
+         "combined ξx = ξy"),
+        (axs[1, 0], phi, "Fy_spin_N", "spin φ (1/m)", "Fy / μN", "spin: lateral force"),
+        (axs[1, 1], phi, "Mz_spin_N_m", "spin φ (1/m)", "Mz (N·m)", "spin: moment"),
+        (axs[1, 2], s, "Fy_latspin_N", "ξy (‰)", "Fy / μN",
+         f"lateral with spin φ = {case.analysis.creep.spin_with_lateral:g} 1/m"),
+    ]
+    for ax, x, key, xl, yl, title in panels:
+        moment = key.startswith("Mz")
+        for law in (*LAWS, "polach_1999", "kalker"):
+            col = f"{law}_{key}"
+            if col not in t:
+                continue
+            y = np.asarray(t[col]) / (1.0 if moment else muN)
+            kw = dict(color="0.6", lw=1) if law == "kalker" else dict(lw=1.6)
+            ax.plot(x, y, linestyle=_STYLE[law], label=_LABEL[law], **kw)
+        if not moment:
+            ax.set_ylim(-1.15, 1.15)
+            for v in (-1, 1):
+                ax.axhline(v, color="0.8", lw=0.8)
+        ax.set_xlabel(xl)
+        ax.set_ylabel(yl)
+        ax.set_title(title)
+        ax.grid(alpha=0.3)
+    axs[0, 0].legend(fontsize=8)
+    fig.suptitle(
+        f"{case.case.name}: creep forces, N = {c['N'] / 1e3:.1f} kN, μ = {c['mu']:g}, "
+        f"f11 = {c['f11']:.3g} N, f22 = {c['f22']:.3g} N, f23 = {c['f23']:.3g} N·m, "
+        f"f33 = {c['f33']:.3g} N·m², a = {c['a'] * 1e3:.2f} mm, b = {c['b'] * 1e3:.2f} mm")
+    figs = [Figure("creep_curves", fig, "creep_curves")]
+
+    m = result.extra["map"]
+    opt = case.analysis.creep
+    fig2, ax = plt.subplots(figsize=(7, 6), constrained_layout=True)
+    x, y = m.x * 1e3, m.y * 1e3
+    ax.scatter(x[~m.slip], y[~m.slip], s=9, c="tab:blue", marker="s", label="adhesion")
+    ax.scatter(x[m.slip], y[m.slip], s=9, c="tab:red", marker="s", label="slip")
+    step = max(1, m.x.shape[-1] // 16)
+    ax.quiver(x[::step, ::step], y[::step, ::step], m.px[::step, ::step] / 1e6,
+              m.py[::step, ::step] / 1e6, color="k", width=0.003)
+    th = np.linspace(0, 2 * np.pi, 200)
+    ax.plot(c["a"] * 1e3 * np.cos(th), c["b"] * 1e3 * np.sin(th), "k-", lw=0.8)
+    ax.annotate("", xy=(-c["a"] * 1e3 * 0.5, c["b"] * 1e3 * 1.1),
+                xytext=(c["a"] * 1e3 * 0.5, c["b"] * 1e3 * 1.1),
+                arrowprops=dict(arrowstyle="->"))
+    ax.text(0, c["b"] * 1e3 * 1.16, "material flow (leading edge at +a)", ha="center", fontsize=8)
+    ax.set_aspect("equal")
+    ax.set_ylim(-1.1 * c["b"] * 1e3, 1.3 * c["b"] * 1e3)
+    ax.set_xlabel("x, rolling direction (mm)")
+    ax.set_ylabel("y (mm)")
+    ax.set_title(
+        f"FASTSIM {m.x.shape[-2]}×{m.x.shape[-1]}: ξx = {opt.map_creepage_x:g}, "
+        f"ξy = {opt.map_creepage_y:g}, φ = {opt.map_spin:g} 1/m\n"
+        f"Fx = {float(m.Fx) / 1e3:.2f} kN, Fy = {float(m.Fy) / 1e3:.2f} kN, "
+        f"Mz = {float(m.Mz):.1f} N·m, slip {100 * float(np.mean(m.slip)):.0f} % of elements",
+        fontsize=9)
+    ax.legend(loc="lower right", fontsize=8)
+    figs.append(Figure("fastsim_map", fig2, "fastsim_map"))
+    return figs
+
+
+SPEC = AnalysisSpec(
+    name="creep",
+    description="creep-force curves of all saturation laws and a FASTSIM slip/adhesion map",
+    run=run,
+    plot=plot,
+)

@@ -1,0 +1,211 @@
+"""Where sweep tasks run: in this process, in a local process pool, or on a Dask cluster.
+
+An executor takes a picklable task function and a list of tasks and yields
+``(task_number, result, error)`` as tasks finish, in completion order.  The engine alone writes the
+checkpoint, in the main process, so every executor has the same checkpoint and resume semantics:
+a task counts as done once its result is back here.  Dask is imported only when asked for.
+"""
+
+from __future__ import annotations
+
+import multiprocessing
+import os
+from collections.abc import Callable, Iterator, Sequence
+from concurrent.futures import FIRST_COMPLETED, Future, ProcessPoolExecutor, wait
+from typing import Any, Protocol
+
+from railcli.case.loader import CaseError, Fault
+
+Outcome = tuple[int, Any, BaseException | None]
+
+
+class Executor(Protocol):
+    """Runs tasks and yields their outcomes as they finish."""
+
+    kind: str
+    workers: int
+
+    def run(self, fn: Callable[[Any], Any], tasks: Sequence[Any]) -> Iterator[Outcome]: ...
+
+    def close(self) -> None: ...
+
+    def describe(self) -> dict[str, Any]: ...
+
+
+def default_jobs() -> int:
+    """All cores this process may use."""
+    try:
+        return len(os.sched_getaffinity(0))
+    except AttributeError:  # pragma: no cover - not Linux
+        return os.cpu_count() or 1
+
+
+def _warm(_: int) -> int:
+    return os.getpid()
+
+
+class SerialExecutor:
+    """Tasks one after another in this process (``--jobs 1``)."""
+
+    kind = "serial"
+    workers = 1
+
+    def run(self, fn: Callable[[Any], Any], tasks: Sequence[Any]) -> Iterator[Outcome]:
+        for i, t in enumerate(tasks):
+            try:
+                res = fn(t)
+            except Exception as exc:  # noqa: BLE001 - reported per task
+                yield i, None, exc
+            else:
+                yield i, res, None
+
+    def close(self) -> None:
+        pass
+
+    def describe(self) -> dict[str, Any]:
+        return {"executor": "local", "kind": self.kind, "workers": 1}
+
+
+class ProcessExecutor:
+    """A local process pool of ``jobs`` workers.
+
+    Workers are forked (POSIX) so they start with railcli already imported; the pool is started
+    and warmed before any progress display starts threads.  At most ``2 * jobs`` tasks are in
+    flight, so a kill loses only those.
+    """
+
+    kind = "process"
+
+    def __init__(self, jobs: int):
+        self.workers = jobs
+        method = "fork" if "fork" in multiprocessing.get_all_start_methods() else "spawn"
+        self.method = method
+        self._pool = ProcessPoolExecutor(
+            max_workers=jobs, mp_context=multiprocessing.get_context(method)
+        )
+        list(self._pool.map(_warm, range(jobs)))
+
+    def run(self, fn: Callable[[Any], Any], tasks: Sequence[Any]) -> Iterator[Outcome]:
+        pending: dict[Future[Any], int] = {}
+        queue = iter(enumerate(tasks))
+        limit = 2 * self.workers
+
+        def fill() -> None:
+            while len(pending) < limit:
+                nxt = next(queue, None)
+                if nxt is None:
+                    return
+                pending[self._pool.submit(fn, nxt[1])] = nxt[0]
+
+        fill()
+        try:
+            while pending:
+                done, _ = wait(pending, return_when=FIRST_COMPLETED)
+                for fut in done:
+                    i = pending.pop(fut)
+                    exc = fut.exception()
+                    yield i, (None if exc else fut.result()), exc
+                fill()
+        finally:
+            for fut in pending:
+                fut.cancel()
+
+    def close(self) -> None:
+        self._pool.shutdown(wait=True, cancel_futures=True)
+
+    def describe(self) -> dict[str, Any]:
+        return {"executor": "local", "kind": self.kind, "workers": self.workers,
+                "start_method": self.method}
+
+
+class DaskExecutor:
+    """Tasks on a Dask cluster: ``scheduler`` address, or a LocalCluster of ``jobs`` workers.
+
+    Results come back to this process, which alone writes the checkpoint (same semantics as the
+    local pool).  At most ``2 * workers`` tasks are submitted ahead.
+    """
+
+    kind = "dask"
+
+    def __init__(self, scheduler: str | None = None, jobs: int | None = None):
+        try:
+            from dask.distributed import Client, LocalCluster
+        except ImportError as exc:
+            raise CaseError([Fault("--executor", "dask", "Dask is not installed: "
+                                   f"pip install 'railcli[dask]' ({exc})")]) from None
+        self.scheduler = scheduler
+        self._cluster = None
+        if scheduler:
+            try:
+                self._client = Client(scheduler, timeout="20s")
+            except (OSError, TimeoutError) as exc:
+                raise CaseError([Fault("--scheduler", scheduler,
+                                       f"cannot reach the Dask scheduler: {exc}")]) from None
+        else:
+            n = jobs or default_jobs()
+            self._cluster = LocalCluster(
+                n_workers=n, threads_per_worker=1, processes=True, dashboard_address=None,
+                silence_logs=40,
+            )
+            self._client = Client(self._cluster)
+        info = self._client.scheduler_info()
+        self.workers = max(1, len(info.get("workers", {})))
+        self.address = self._client.scheduler.address
+
+    def run(self, fn: Callable[[Any], Any], tasks: Sequence[Any]) -> Iterator[Outcome]:
+        from dask.distributed import as_completed
+
+        queue = iter(enumerate(tasks))
+        number: dict[str, int] = {}
+        ac = as_completed()
+        limit = 2 * self.workers
+
+        def submit_one() -> bool:
+            nxt = next(queue, None)
+            if nxt is None:
+                return False
+            fut = self._client.submit(fn, nxt[1], pure=False)
+            number[fut.key] = nxt[0]
+            ac.add(fut)
+            return True
+
+        for _ in range(limit):
+            if not submit_one():
+                break
+        try:
+            for fut in ac:
+                i = number.pop(fut.key)
+                try:
+                    res, exc = fut.result(), None
+                except Exception as e:  # noqa: BLE001 - reported per task
+                    res, exc = None, e
+                fut.release()
+                yield i, res, exc
+                submit_one()
+        finally:
+            for fut in list(ac.futures):
+                fut.cancel()
+
+    def close(self) -> None:
+        self._client.close()
+        if self._cluster is not None:
+            self._cluster.close()
+
+    def describe(self) -> dict[str, Any]:
+        return {"executor": "dask", "kind": self.kind, "workers": self.workers,
+                "scheduler": self.scheduler or f"LocalCluster {self.address}"}
+
+
+def make_executor(kind: str = "local", jobs: int | None = None,
+                  scheduler: str | None = None) -> Executor:
+    """``local`` (serial for one job, else a process pool) or ``dask``."""
+    if jobs is not None and jobs < 1:
+        raise CaseError([Fault("--jobs", str(jobs), "must be at least 1")])
+    if kind == "local":
+        if scheduler:
+            raise CaseError([Fault("--scheduler", scheduler, "needs --executor dask")])
+        n = jobs or default_jobs()
+        return SerialExecutor() if n == 1 else ProcessExecutor(n)
+    if kind == "dask":
+        return DaskExecutor(scheduler, jobs)
+    raise CaseError([Fault("--executor", kind, "expected 'local' or 'dask'")])
