@@ -30,12 +30,12 @@ REPO = Path(__file__).resolve().parents[1]
 BASE = REPO / "cases" / "base" / "appendix_e.toml"
 
 
-def _case(tmp: Path, name: str, analysis: str, extra: str = "") -> Path:
+def _case(tmp: Path, name: str, analysis: str, extra: str = "",
+          truck: str = 'type = "R"\nK_b = 1.0e6\nK_s = 1.0e6\n') -> Path:
     p = tmp / f"{name}.toml"
     p.write_text(
         f'[case]\nname = "{name}"\nanalysis = ["{analysis}"]\nextends = "{BASE.as_posix()}"\n'
-        '[truck]\ntype = "R"\nK_b = 1.0e6\nK_s = 1.0e6\n'
-        "[output]\nplots = false\n" + extra, encoding="utf-8")
+        f"[truck]\n{truck}[output]\nplots = false\n" + extra, encoding="utf-8")
     return p
 
 
@@ -46,7 +46,7 @@ def _sweep(case: Path, grid: list[str], out: Path, jobs: int, **kw) -> tuple[flo
     return time.perf_counter() - t0, res
 
 
-def truck_throughput(tmp: Path, n_side: int) -> None:
+def truck_throughput(tmp: Path, n_side: int, repeat: int = 3) -> None:
     if not registry.available("eigen"):
         print("1. truck critical-speed sweep: SKIPPED (railcli.analyses.eigen not available)")
         return
@@ -56,42 +56,57 @@ def truck_throughput(tmp: Path, n_side: int) -> None:
         case = _case(tmp, "truck_map", "eigen", '[analysis.eigen]\nmodel = "truck"\n')
         grid = [f"truck.K_b=1e5:1e8:{n_side}:log", f"truck.K_s=1e5:1e8:{n_side}:log"]
         _sweep(case, ["truck.K_b=1e6,2e6"], tmp / "warm", 1)
-        wall, res = _sweep(case, grid, tmp / "t", 1)
+        walls = []
+        for _ in range(repeat):
+            wall, res = _sweep(case, grid, tmp / "t", 1)
+            walls.append(wall)
+        wall = min(walls)
     finally:
         os.sched_setaffinity(0, cpus)
     n = res.n_points
     print(f"1. truck critical-speed sweep, 1 core: {n} points in {wall:.2f} s = "
-          f"{n / wall:.0f} points/s end to end (target >= 2000); status {res.counts}")
+          f"{n / wall:.0f} points/s end to end, best of {repeat} (target >= 2000); "
+          f"status {res.counts}")
 
 
 def car_map(tmp: Path, n_side: int) -> None:
     if not registry.available("eigen"):
         print("2. 17-DOF car map: SKIPPED (railcli.analyses.eigen not available)")
         return
-    case = _case(tmp, "car_map", "eigen", '[analysis.eigen]\nmodel = "car"\n')
-    grid = [f"truck.K_b=1e5:1e8:{n_side}:log", f"truck.K_s=1e5:1e8:{n_side}:log"]
+    # framed truck (the car model needs K_py, which a C truck derives from K_s, eq 3.10);
+    # K_s = 5e5 N/m stays below K_b / b^2 over the whole K_b range
+    case = _case(tmp, "car_map", "eigen",
+                 '[analysis.eigen]\nmodel = "car"\n', truck='type = "C"\nK_b = 5.0e6\nK_s = 5.0e5\n')
+    grid = [f"truck.K_b=1e6:1e8:{n_side}:log", f"wheel_rail.conicity=0.05:0.4:{n_side}"]
     wall, res = _sweep(case, grid, tmp / "c", 2)
     print(f"2. 17-DOF car {n_side} x {n_side} map, 2 cores: {wall:.1f} s "
           f"({res.n_points / wall:.0f} points/s; target < 60 s for 50 x 50); status {res.counts}")
 
 
-def pool_speedup(tmp: Path, n: int) -> None:
+def pool_speedup(tmp: Path, n: int, repeat: int = 3) -> None:
     case = _case(tmp, "creep_pool", "creep")
     grid = [f"creep.mu=0.1:0.6:{n}"]
     _sweep(case, ["creep.mu=0.3,0.4"], tmp / "warm", 1)
-    t1, r1 = _sweep(case, grid, tmp / "p1", 1)
-    t2, r2 = _sweep(case, grid, tmp / "p2", 2)
-    assert r1.counts == r2.counts
-    print(f"3. process pool, creep analysis (not vectorized), {n} points: 1 job {t1:.2f} s "
-          f"({t1 / n * 1e3:.1f} ms/point), 2 jobs {t2:.2f} s: speed-up {t1 / t2:.2f}x "
-          f"(target >= 1.7x on 2 cores)")
+    t1s, t2s = [], []
+    for _ in range(repeat):  # interleaved, best of `repeat` (the machine may be shared)
+        t1, r1 = _sweep(case, grid, tmp / "p1", 1)
+        t2, r2 = _sweep(case, grid, tmp / "p2", 2)
+        assert r1.counts == r2.counts
+        t1s.append(t1)
+        t2s.append(t2)
+    t1, t2 = min(t1s), min(t2s)
+    print(f"3. process pool, creep analysis (not vectorized), {n} points, best of {repeat}: "
+          f"1 job {t1:.2f} s ({t1 / n * 1e3:.1f} ms/point), 2 jobs {t2:.2f} s: "
+          f"speed-up {t1 / t2:.2f}x (target >= 1.7x on 2 cores); all runs 1 job "
+          f"{[round(t, 2) for t in t1s]}, 2 jobs {[round(t, 2) for t in t2s]}")
 
 
 def main() -> None:
     ap = argparse.ArgumentParser()
     ap.add_argument("--quick", action="store_true", help="smaller grids")
     args = ap.parse_args()
-    print(f"python {sys.version.split()[0]}, cores available: {len(os.sched_getaffinity(0))}")
+    print(f"python {sys.version.split()[0]}, cores available: {len(os.sched_getaffinity(0))}, "
+          f"load average {os.getloadavg()[0]:.2f}")
     with tempfile.TemporaryDirectory() as d:
         tmp = Path(d)
         truck_throughput(tmp, 40 if args.quick else 100)

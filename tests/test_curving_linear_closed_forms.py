@@ -13,8 +13,8 @@ from railcli.curving.linear import CurvingModel, solve
 from railcli.curving.steering import (
     perfect_steering_index,
     perfect_steering_index_from_Kx2,
-    stiffness_relations,
     steering_report,
+    stiffness_relations,
 )
 from railcli.model.params import ModelParameters
 

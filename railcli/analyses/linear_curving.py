@@ -102,8 +102,8 @@ def run(case: Case, ctx: RunContext) -> AnalysisResult:
     rep = steering_report(p)
     res.scalars["a_ps_m"] = rep.a_ps
     res.scalars["perfect_steering_reachable"] = rep.reachable
-    if p.truck_type in ("US", "USD"):
-        res.warnings.append(rep.message) if not rep.reachable else None
+    if p.truck_type in ("US", "USD") and not rep.reachable:
+        res.warnings.append(rep.message)
     if case.track.R is not None:
         k = s / case.track.R
         one = solve(model, k, phi, flange="auto")

@@ -109,6 +109,10 @@ def run(case: Case, ctx: RunContext) -> AnalysisResult:
     scalars: dict[str, Scalar] = {"eval_curvature_deg": opts.eval_curvature_deg,
                                   "eval_radius_m": degree_of_curve_to_radius(opts.eval_curvature_deg)}
     scalars.update(_scalars(cols, opts.eval_curvature_deg))
+    ia = _at(cols, opts.attitude_curvature_deg)
+    scalars["attitude_curvature_deg"] = opts.attitude_curvature_deg
+    scalars["attitude_aoa_lead_mrad"] = float(cols["aoa_lead_mrad"][ia])
+    scalars["attitude_lateral_force_lead_high_N"] = float(cols["lateral_force_lead_high_N"][ia])
     scalars["balance_residual_max_rel"] = float(np.max(cols["balance_residual_rel"]))
     warnings: list[str] = []
     if np.any(cols["flange_climb"]):
@@ -253,24 +257,31 @@ def _attitude_figure(result: AnalysisResult, case: Case, plt: Any) -> Figure:
     Y = cx * np.sin(ang) + cy * np.cos(ang) + exag * y_t
     ax.plot(-Y, X, color="0.5", lw=1.5, label=f"truck frame (angles, offsets ×{exag:g})")
     scale = 0.9 / 40e3  # m per N for arrows
+    pos = {}
     for w, ws in enumerate(WHEELSETS):
         xw = float(model.x[w])
         aoa = cols[f"aoa_{ws}_mrad"][i] * 1e-3
         yw = cols[f"y_{ws}_mm"][i] * 1e-3
         ang = exag * aoa
-        ax.plot([-(exag * yw + p.a * np.cos(ang)), -(exag * yw - p.a * np.cos(ang))],
-                [xw + p.a * np.sin(ang), xw - p.a * np.sin(ang)], "k-", lw=3)
-        ax.text(-1.25, xw, f"{ws}\nAOA {aoa * 1e3:.2f} mrad\ny {yw * 1e3:.2f} mm", fontsize=8,
-                va="center")
+        hx, hy = xw + p.a * np.sin(ang), exag * yw + p.a * np.cos(ang)  # high (outer) wheel
+        lx, ly = xw - p.a * np.sin(ang), exag * yw - p.a * np.cos(ang)
+        pos[(f"wheelset_{ws}", "high")], pos[(f"wheelset_{ws}", "low")] = (hx, hy), (lx, ly)
+        ax.plot([-hy, -ly], [hx, lx], "k-", lw=3)
+        prim = [at["moment_z_Nm"][k] for k in range(len(at["item"]))
+                if at["item"][k] == "primary" and at["body"][k] == f"wheelset_{ws}"][0]
+        ax.text(0.0, xw - 0.25, f"{ws}: AOA {aoa * 1e3:.2f} mrad, y {yw * 1e3:.2f} mm\n"
+                f"primary yaw moment {prim / 1e3:.2f} kN·m", fontsize=8, ha="center",
+                va="top", color="0.2")
     for k in range(len(at["body"])):
         item = at["item"][k]
         if not item.startswith("wheel_"):
             continue
-        x, y = at["x_m"][k], at["y_m"][k]
+        side = "high" if "high" in item else "low"
+        x, y = pos[(at["body"][k], side)]
         fx, fy = at["force_x_N"][k], at["force_y_N"][k]
         ax.annotate("", xy=(-(y + fy * scale), x + fx * scale), xytext=(-y, x),
                     arrowprops=dict(arrowstyle="->", color="tab:red", lw=1.5))
-        ax.text(-(y + fy * scale), x + fx * scale + 0.06,
+        ax.text(-y + (0.45 if side == "high" else -0.45) * -1, x + 0.12,
                 f"Fy {fy / 1e3:.1f} kN\nFx {fx / 1e3:.1f} kN", fontsize=7, color="tab:red",
                 ha="center")
     cp = [at["moment_z_Nm"][k] for k in range(len(at["item"])) if at["item"][k] == "centre_plate"]

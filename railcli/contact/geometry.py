@@ -180,13 +180,15 @@ def install_rail(
 
 def _uniform_interp(x0: float, dx: float, f: np.ndarray, x: np.ndarray) -> np.ndarray:
     """Linear interpolation on a uniform grid; +inf outside it (no rail / no wheel there)."""
-    u = (x - x0) / dx
-    i = np.floor(u)
-    ok = (i >= 0) & (i < len(f) - 1)
-    ii = np.where(ok, i, 0).astype(np.intp)
+    u = (x - x0) * (1.0 / dx)
+    bad = ~((u >= 0) & (u <= len(f) - 1))
+    u[bad] = 0.0
+    ii = u.astype(np.intp)
+    np.clip(ii, 0, len(f) - 2, out=ii)
     t = u - ii
-    val = f[ii] * (1.0 - t) + f[ii + 1] * t
-    return np.where(ok, val, np.inf)
+    out = f[ii] + (f[ii + 1] - f[ii]) * t
+    out[bad] = np.inf
+    return out
 
 
 # ------------------------------------------------------------------------------- solver
@@ -402,8 +404,13 @@ def contact_table(
     rr = rl if rail_right is None else install_rail(rail_right, **kw)
     wr = wheel if wheel_right is None else wheel_right
 
+    margin = 0.01  # roll sway allowance, m
+
     def side(m: float, w: Profile, r: InstalledRail) -> _Side:
-        ws = np.arange(np.ceil(w.s_min / ds), np.floor(w.s_max / ds) + 1) * ds
+        # only the part of the wheel that can come above the rail
+        lo = max(w.s_min, r.offset + r.s[0] - a_t - np.abs(y).max() - margin)
+        hi = min(w.s_max, r.offset + r.s[-1] - a_t + np.abs(y).max() + margin)
+        ws = np.arange(np.ceil(lo / ds), np.floor(hi / ds) + 1) * ds
         return _Side(m, ws, w.height(ws), w, r, a_t, r0)
 
     left, right = side(1.0, wheel, rl), side(-1.0, wr, rr)

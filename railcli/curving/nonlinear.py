@@ -55,7 +55,9 @@ def build_model(case: Case, case_dir: Path | None = None) -> tuple[TruckHalfCarM
     """Model of the case (``ModelParameters.from_case`` + geometry + creep law)."""
     p = ModelParameters.from_case(case)
     opts = case.analysis.nonlinear_curving
-    geom, files = geometry_from_case(case, case_dir, math.radians(opts.flange_angle_deg))
+    geom, files = geometry_from_case(
+        case, case_dir, math.radians(opts.flange_angle_deg), opts.two_point_approach
+    )
     creep = CreepSetup.from_case(case)
     hand = 1.0 if case.track.hand == "right" else -1.0
     model = TruckHalfCarModel(

@@ -120,38 +120,44 @@ class ConeFlangeGeometry:
 
 @dataclass(frozen=True)
 class TableGeometry:
-    """Contact geometry interpolated linearly in a profile contact table (one slot per wheel)."""
+    """Contact geometry interpolated linearly in a profile contact table.
+
+    Two slots per wheel, ordered by contact angle (0: tread side, 1: flange side), each a
+    continuous locus in y: the table's primary contact and its secondary candidate (``r2``,
+    ``delta2``, ``gap2``).  The load is shared as in an elastic contact whose approach at the
+    primary point is ``approach``: the secondary point, ``gap2`` short of touching, carries
+    N2/N1 = (1 − gap2/approach)^1.5 (Hertz, N ∝ approach^1.5).  At a switch of the primary
+    contact both gaps vanish and both points carry half: the shares are continuous in y.
+    """
 
     y: np.ndarray
-    r_left: np.ndarray
-    r_right: np.ndarray
-    delta_left: np.ndarray
-    delta_right: np.ndarray
+    #: (n, 2 sides, 2 slots)
+    r_tab: np.ndarray
+    delta_tab: np.ndarray
+    lat_tab: np.ndarray
+    w_tab: np.ndarray
     roll_tab: np.ndarray
-    lat_left: np.ndarray
-    lat_right: np.ndarray
     r0: float
     flange_angle: float
     #: contact angles above this are flange contacts, rad
     flange_flag_angle: float = math.radians(30.0)
-    n_slots: int = 1
+    n_slots: int = 2
 
     def evaluate(self, y: np.ndarray) -> ContactState:
         y = np.asarray(y, float)
-        lo, hi = self.y[0], self.y[-1]
-        if np.any((y < lo) | (y > hi)):
-            # outside the table the wheel has climbed or the table is too short: clamp and let
-            # the residual see a stiff wall (the solution is then checked against the range)
-            y = np.clip(y, lo, hi)
+        # linear interpolation along the first axis, vectorized; outside the table (the wheel
+        # has climbed off the profiles) the state is NaN so that no solver accepts it
+        n = len(self.y)
+        k = np.clip(np.searchsorted(self.y, y, side="right") - 1, 0, n - 2)
+        t = (y - self.y[k]) / (self.y[k + 1] - self.y[k])
+        t = np.where((y >= self.y[0]) & (y <= self.y[-1]), t, np.nan)[..., None, None]
 
         def f(v: np.ndarray) -> np.ndarray:
-            return np.interp(y, self.y, v)
+            return v[k] * (1.0 - t) + v[k + 1] * t
 
-        r = np.stack([f(self.r_left), f(self.r_right)], axis=-1)[..., None]
-        delta = np.stack([f(self.delta_left), f(self.delta_right)], axis=-1)[..., None]
-        lat = np.stack([f(self.lat_left), f(self.lat_right)], axis=-1)[..., None]
-        w = np.ones_like(r)
-        roll = f(self.roll_tab)
+        r, delta, lat, w = f(self.r_tab), f(self.delta_tab), f(self.lat_tab), f(self.w_tab)
+        tt = t[..., 0, 0]
+        roll = self.roll_tab[k] * (1.0 - tt) + self.roll_tab[k + 1] * tt
         flange = delta > self.flange_flag_angle
         return ContactState(r=r, delta=delta, lat=lat, w=w, roll=roll, flange=flange)
 
@@ -163,46 +169,50 @@ class TableGeometry:
         }
 
 
-def _col(d: dict[str, Any], *names: str) -> np.ndarray | None:
-    for n in names:
-        if n in d and d[n] is not None:
-            return np.asarray(d[n], float)
-    return None
-
-
-def table_geometry(table: Any, r0: float, a: float, y_max: float = 0.015) -> TableGeometry:
+def table_geometry(table: Any, approach: float = 1.0e-4) -> TableGeometry:
     """Wrap a :class:`railcli.contact.geometry.ContactTable` (SI, +y toward the left rail)."""
-    ys = np.asarray(getattr(table, "y", None), float) if hasattr(table, "y") else None
-    if ys is None or ys.ndim != 1:
-        ys = np.linspace(-y_max, y_max, 301)
-    d = table.at(ys)
-    rl, rr = _col(d, "r_left"), _col(d, "r_right")
-    dl, dr = _col(d, "delta_left"), _col(d, "delta_right")
-    roll = _col(d, "roll")
-    if rl is None or rr is None or dl is None or dr is None or roll is None:
-        raise ValueError("contact table lacks r_left/r_right/delta_left/delta_right/roll")
-    # lateral position of the contact point on each wheel relative to the wheelset centre
-    yl = _col(d, "ycp_wheel_left", "ycp_wheel_left_m")
-    yr = _col(d, "ycp_wheel_right", "ycp_wheel_right_m")
-    lat_l = a + yl if yl is not None and np.all(np.abs(yl) < 0.2) else np.full_like(ys, a)
-    lat_r = a + yr if yr is not None and np.all(np.abs(yr) < 0.2) else np.full_like(ys, a)
-    dmax = float(max(np.max(np.abs(dl)), np.max(np.abs(dr))))
+    ys = np.asarray(table.y, float)
+    a_t = float(table.a_tape)
+    R, D, L, W = [], [], [], []
+    for side in ("left", "right"):
+        r1 = np.asarray(getattr(table, f"r_{side}"), float)
+        d1 = np.asarray(getattr(table, f"delta_{side}"), float)
+        lat1 = a_t + np.asarray(getattr(table, f"ycp_wheel_{side}"), float)
+        r2 = np.asarray(getattr(table, f"r2_{side}"), float)
+        d2 = np.asarray(getattr(table, f"delta2_{side}"), float)
+        g2 = np.asarray(getattr(table, f"gap2_{side}"), float)
+        have = np.isfinite(r2) & np.isfinite(d2) & np.isfinite(g2)
+        q = np.where(have, np.clip(1.0 - np.where(have, g2, 0.0) / approach, 0.0, 1.0), 0.0) ** 1.5
+        # lateral position of the secondary point: along the primary locus at the same radius
+        order = np.argsort(r1)
+        lat2 = np.interp(np.where(have, r2, r1), r1[order], lat1[order])
+        r2 = np.where(have, r2, r1)
+        d2 = np.where(have, d2, d1)
+        w1, w2 = 1.0 / (1.0 + q), q / (1.0 + q)
+        swap = d2 < d1  # slot 0 holds the smaller contact angle (tread side)
+        R.append(np.where(swap[:, None], np.stack([r2, r1], -1), np.stack([r1, r2], -1)))
+        D.append(np.where(swap[:, None], np.stack([d2, d1], -1), np.stack([d1, d2], -1)))
+        L.append(np.where(swap[:, None], np.stack([lat2, lat1], -1), np.stack([lat1, lat2], -1)))
+        W.append(np.where(swap[:, None], np.stack([w2, w1], -1), np.stack([w1, w2], -1)))
+    dmax = float(np.nanmax(np.stack(D)))
     return TableGeometry(
-        y=ys, r_left=rl, r_right=rr, delta_left=np.abs(dl), delta_right=np.abs(dr),
-        roll_tab=roll, lat_left=lat_l, lat_right=lat_r, r0=r0, flange_angle=dmax,
+        y=ys, r_tab=np.stack(R, 1), delta_tab=np.stack(D, 1), lat_tab=np.stack(L, 1),
+        w_tab=np.stack(W, 1), roll_tab=np.asarray(table.roll, float), r0=float(table.r0),
+        flange_angle=dmax,
     )
 
 
 def geometry_from_case(
-    case: Case, case_dir: Path | None, flange_angle: float = math.radians(70.0)
+    case: Case, case_dir: Path | None, flange_angle: float = math.radians(70.0),
+    approach: float = 1.0e-4,
 ) -> tuple[Geometry, list[Path]]:
     """The case's geometry: profile table when profiles are named, else eqs 2.1-2.3 + flange."""
     wr, v = case.wheel_rail, case.vehicle
     if wr.wheel_profile and wr.rail_profile:
         from railcli.contact.geometry import contact_table_from_case
 
-        table, files = contact_table_from_case(case, case_dir)
-        return table_geometry(table, wr.r0, v.a), list(files)
+        table, files = contact_table_from_case(case, case_dir or Path.cwd())
+        return table_geometry(table, approach), list(files)
     geom = ConeFlangeGeometry(
         r0=wr.r0, lam=wr.conicity, delta0=wr.delta0, Delta=wr.Delta, Gamma=wr.Gamma, a=v.a,
         flange_clearance=wr.flange_clearance, flange_angle=flange_angle,

@@ -31,7 +31,6 @@ from dataclasses import dataclass, field
 import numpy as np
 
 from railcli.model.params import G_ACC, ModelParameters
-
 from railcli.model.truck2 import inter_wheelset_stiffness  # eq 3.15
 from railcli.model.wheelset import creep_stiffness  # wheelset rows of eqs 4.2-4.3, C-62, C-63
 
@@ -317,8 +316,6 @@ def halfcar_suspension(p: ModelParameters, K_b=None, K_s=None, a_s=None,
     springs K_px = K_b/d_p² (eq 3.1) and the rest of K_s as inter-axle k_s (eq 3.15 with a_s = 0),
     see :func:`frame_lateral_stiffness`.  Design arrays override the parameter set.
     """
-    from railcli.model.suspension import lateral_from_shear, longitudinal_from_bending
-
     notes: list[str] = []
     given = K_b is not None or K_s is not None or a_s is not None
     K_b = np.asarray(p.K_b if K_b is None else K_b, float)
@@ -348,7 +345,6 @@ def halfcar_suspension(p: ModelParameters, K_b=None, K_s=None, a_s=None,
         kpy = np.where(bad, np.nan, kpy)  # infeasible points (eqs 3.3, 3.11): NaN results
         k_b = np.zeros(K_b.shape)
         k_s = np.zeros(K_b.shape)
-        _ = (lateral_from_shear, longitudinal_from_bending)  # scalar forms of the same relations
     else:
         kx1 = kx2 = K_b / d_p**2
         kpy, k_s = frame_lateral_stiffness(p, K_b, K_s, chosen_K_py)
@@ -359,7 +355,7 @@ def halfcar_suspension(p: ModelParameters, K_b=None, K_s=None, a_s=None,
     c = p.Gamma / (2.0 * p.a)  # truck roll per unit (y1 + y2), C-39
     # force rows: F_row = -sum(K[row, col] x_col); write each force as coefficient vectors
     # primary lateral on wheelset i: P_i = -2K_py (y_i - y_t - b_i ψ_t - h_tp c (y1 + y2))
-    for i, (row, bi) in enumerate(((0, b), (2, -b))):
+    for row, bi in ((0, b), (2, -b)):
         dv = np.zeros(n)
         dv[row] += 1.0
         dv[0] -= p.h_tp * c
@@ -371,7 +367,6 @@ def halfcar_suspension(p: ModelParameters, K_b=None, K_s=None, a_s=None,
         K[..., row, :] += k2[..., None] * dv
         K[..., 4, :] -= k2[..., None] * dv
         K[..., 5, :] -= bi * k2[..., None] * dv
-        _ = i
     # primary yaw on wheelset i: Q_i = -2 K_xi d_p² (ψ_i - ψ_t)
     for row, kx in ((1, kx1), (3, kx2)):
         kk = 2.0 * kx * d_p**2

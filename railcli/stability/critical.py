@@ -63,9 +63,10 @@ class CriticalSpeeds:
         return len(self.critical_speed)
 
 
-def _as_system(params: Any, model: Model) -> LinearSystem:
+def batched_system(params: Any, model: Model) -> LinearSystem:
+    """A system with one leading batch dimension for any accepted ``params`` form."""
     if isinstance(params, LinearSystem):
-        return params
+        return params if len(params.batch_shape) == 1 else sysm_expand(params)
     if isinstance(params, ModelParameters):
         params = ParameterBatch(params, 1)
     elif not isinstance(params, ParameterBatch):
@@ -136,10 +137,8 @@ def critical_speeds(
     ``linspace(speed_min, speed_max, n_bracket)``.  Points whose matrices are not finite (e.g.
     infeasible generalized stiffnesses) give NaN.
     """
-    sysm = _as_system(params, model)
-    n = sysm.batch_shape[0] if sysm.batch_shape else 1
-    if not sysm.batch_shape:
-        sysm = _as_system(sysm_expand(sysm), model)
+    sysm = batched_system(params, model)
+    n = sysm.batch_shape[0]
     grid = np.asarray(speeds if speeds is not None else np.linspace(speed_min, speed_max, n_bracket))
     if grid.ndim != 1 or len(grid) < 2 or np.any(np.diff(grid) <= 0) or grid[0] <= 0:
         raise ValueError("the speed grid must be increasing, positive, with at least 2 speeds")

@@ -54,7 +54,7 @@ class ModeTracks:
         """Index of the mode whose eigenvalue at the table speed nearest ``speed`` is closest."""
         k = int(np.argmin(np.abs(self.speeds - speed)))
         lam = self.eigenvalues[k]
-        return int(np.argmin(np.abs(lam - eigenvalue) + np.abs(lam - np.conj(eigenvalue))))
+        return int(np.argmin(np.minimum(np.abs(lam - eigenvalue), np.abs(lam - np.conj(eigenvalue)))))
 
 
 def _mac(a: np.ndarray, b: np.ndarray) -> np.ndarray:
@@ -96,12 +96,20 @@ def track_modes(system: LinearSystem, speeds: np.ndarray) -> ModeTracks:
     ws = np.take_along_axis(w, order, axis=1)
     vs = np.take_along_axis(v, order[:, None, :], axis=2)
     keep = np.where(ws.imag.mean(axis=0) >= -1e-9)[0]
+    # a kept branch that is briefly the lower member of a pair is shown as its conjugate
+    flip = ws.imag < 0
+    ws = np.where(flip, np.conj(ws), ws)
+    vs = np.where(flip[:, None, :], np.conj(vs), vs)
     # sort kept modes by their frequency at the lowest speed (stable, readable numbering)
     keep = keep[np.argsort(np.abs(ws[0, keep]), kind="stable")]
     ws, vs = ws[:, keep], vs[:, :, keep]
     shapes = _displacements(system, vs)
     ref = s // 2
-    labels = [label_mode(system, shapes[ref, :, j], ws[ref, j]) for j in range(len(keep))]
+    unstable = (damping_ratio(ws) < 0).any(axis=0)
+    labels = [
+        label_mode(system, shapes[ref, :, j], ws[ref, j], hunting=bool(unstable[j]))
+        for j in range(len(keep))
+    ]
     return ModeTracks(speeds, ws, shapes, _unique(labels), system.dofs)
 
 
@@ -132,62 +140,71 @@ def _truck_of(body: str) -> int:
     return 1
 
 
-def label_mode(system: LinearSystem, shape: np.ndarray, eigenvalue: complex) -> str:
-    """A readable name from where the mode's energy is (e.g. 'truck 1 hunting', 'car body yaw').
+def label_mode(
+    system: LinearSystem, shape: np.ndarray, eigenvalue: complex, hunting: bool = True
+) -> str:
+    """A readable name from where the mode's energy is (e.g. 'trucks 1+2 hunting (in phase)').
 
-    Energy of coordinate i: |q_i|² (M_ii + |K_ii| / |λ|²) (kinetic plus a potential-energy
-    proxy, which also weighs the massless damper nodes).
+    ``hunting``: the mode is (or becomes) unstable; a truck-dominated oscillatory mode is then
+    called hunting, otherwise it is named by its dominant part and motion ('truck 1 wheelset
+    yaw').
+
+    Weights: kinetic energy M_ii |λ q_i|² of the inertial coordinates, and K_ii |q_i|² of the
+    massless damper nodes.  A truck's wheelsets and frame form one group; a dominant truck group
+    is 'hunting' (with ``hunting``) when its wheelsets carry at least a fifth of its energy.
     """
-    M = np.diag(system.M) if system.M.ndim == 2 else np.diag(system.M[0])
-    K = np.abs(np.diag(system.K) if system.K.ndim == 2 else np.diag(system.K[0]))
-    lam2 = max(abs(eigenvalue) ** 2, 1e-12)
-    e = np.abs(shape) ** 2 * (M + K / lam2)
+    M = np.diag(system.M[0] if system.M.ndim == 3 else system.M)
+    K = np.abs(np.diag(system.K[0] if system.K.ndim == 3 else system.K))
+    lam2 = abs(eigenvalue) ** 2
+    q2 = np.abs(shape) ** 2
+    e = np.where(M > 0, M * q2 * lam2, K * q2)
     total = e.sum()
-    if total <= 0:
+    if not total > 0:
         return "mode"
     e = e / total
-    groups: dict[str, float] = {}
-    for dof, ei in zip(system.dofs, e, strict=True):
-        body, motion = _body(dof)
-        if body == "c":
-            g = "car"
-        elif body.startswith("d"):
-            g = "damper"
-        else:
-            g = f"truck{_truck_of(body)}"
-        groups[g] = groups.get(g, 0.0) + float(ei)
     oscill = abs(eigenvalue.imag) > 1e-6 * max(abs(eigenvalue), 1e-12)
     suffix = "" if oscill else " (real)"
-    two_trucks = "truck2" in groups
+    bodies = [_body(d) for d in system.dofs]
+    groups: dict[str, float] = {}
+    for (body, _), ei in zip(bodies, e, strict=True):
+        g = "car" if body == "c" else "damper" if body.startswith("d") else f"truck{_truck_of(body)}"
+        groups[g] = groups.get(g, 0.0) + float(ei)
     top = max(groups, key=groups.get)
     if top == "car":
-        car = {m: e[i] for i, d in enumerate(system.dofs) for b, m in [_body(d)] if b == "c"}
+        car = {m: e[i] for i, (b, m) in enumerate(bodies) if b == "c"}
         return f"car body {_MOTION[max(car, key=car.get)]}{suffix}"
     if top == "damper":
         return f"yaw damper relaxation{suffix}"
+    two = "truck2" in groups
+    both = two and min(groups["truck1"], groups["truck2"]) > 0.25
     j = int(top[-1])
-    name = f"truck {j}" if two_trucks else "truck"
-    if two_trucks and min(groups.get("truck1", 0.0), groups.get("truck2", 0.0)) > 0.25:
-        name = "trucks 1+2"
-    members = [
-        (d, e[i]) for i, d in enumerate(system.dofs)
-        if not d.endswith("_c") and not _body(d)[0].startswith("d")
-        and (name == "trucks 1+2" or _truck_of(_body(d)[0]) == j)
-    ]
-    wheel = sum(ei for d, ei in members if _body(d)[0].startswith("w"))
-    frame = sum(ei for d, ei in members if _body(d)[0].startswith("t"))
-    if frame > wheel:
+    mine = [i for i, (b, _) in enumerate(bodies)
+            if b[0] in "wt" and (both or _truck_of(b) == j)]
+    wheel = sum(e[i] for i in mine if bodies[i][0].startswith("w"))
+    frame = sum(e[i] for i in mine if bodies[i][0].startswith("t"))
+    name = "trucks 1+2" if both else (f"truck {j}" if two else "truck")
+    if wheel < 0.2 * (wheel + frame):
         fm: dict[str, float] = {}
-        for d, ei in members:
-            b, m = _body(d)
-            if b.startswith("t"):
-                fm[m] = fm.get(m, 0.0) + ei
+        for i in mine:
+            if bodies[i][0].startswith("t"):
+                fm[bodies[i][1]] = fm.get(bodies[i][1], 0.0) + e[i]
         return f"{name} frame {_MOTION[max(fm, key=fm.get)]}{suffix}"
-    if not two_trucks:
-        w1 = sum(ei for d, ei in members if _body(d)[0] == "w1")
-        w2 = sum(ei for d, ei in members if _body(d)[0] == "w2")
+    if not two:
+        w1 = sum(e[i] for i in mine if bodies[i][0] == "w1")
+        w2 = sum(e[i] for i in mine if bodies[i][0] == "w2")
         if w1 > 4 * w2:
-            return f"leading wheelset{suffix}" if oscill else f"leading wheelset{suffix}"
+            return f"leading wheelset{' kinematic' if oscill else ''}{suffix}"
         if w2 > 4 * w1:
-            return f"trailing wheelset{suffix}"
-    return f"{name} hunting{suffix}" if oscill else f"{name} wheelsets{suffix}"
+            return f"trailing wheelset{' kinematic' if oscill else ''}{suffix}"
+    phase = ""
+    if both:
+        i1, i3 = system.dofs.index("y_w1"), system.dofs.index("y_w3")
+        dphi = np.angle(shape[i1] * np.conj(shape[i3]))
+        phase = f" ({'in phase' if abs(dphi) < np.pi / 2 else 'anti-phase'})"
+    if oscill and hunting:
+        return f"{name} hunting{phase}"
+    wm: dict[str, float] = {}
+    for i in mine:
+        if bodies[i][0].startswith("w"):
+            wm[bodies[i][1]] = wm.get(bodies[i][1], 0.0) + e[i]
+    return f"{name} wheelset {_MOTION[max(wm, key=wm.get)]}{phase}{suffix}"

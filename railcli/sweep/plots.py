@@ -78,6 +78,9 @@ def contour_figure(
         order = order.T
     X, Y = np.meshgrid(x, y, indexing="ij")
     fig, ax = plt.subplots(figsize=(7.2, 5.6), layout="constrained")
+    # scales before contours: clabel cuts its inline gaps in display space
+    _style_axis(ax, "x", grid.axes[kx].scale, xl, x)
+    _style_axis(ax, "y", grid.axes[ky].scale, yl, y)
     handles = []
     missing = np.zeros((nx, ny), dtype=bool)
     for c, name in enumerate(results):
@@ -102,8 +105,6 @@ def contour_figure(
                     hatches=["////"])
         handles.append(plt.Rectangle((0, 0), 1, 1, fc="none", ec="0.4", hatch="////",
                                      label="no finite result"))
-    _style_axis(ax, "x", grid.axes[kx].scale, xl, x)
-    _style_axis(ax, "y", grid.axes[ky].scale, yl, y)
     ax.set_xlabel(_label(grid.paths[kx], grid.units[kx]))
     ax.set_ylabel(_label(grid.paths[ky], grid.units[ky]))
     ax.set_title(title)

@@ -59,6 +59,11 @@ class NonlinearCurvingOptions(_CurvatureRange):
         70.0, gt=0, lt=90,
         description="flange angle when the case has no profiles (AAR 1:20, Fig 2.3), degrees",
     )
+    two_point_approach: float = Field(
+        1.0e-4, gt=0, le=0.01,
+        description="elastic approach sharing the load between two contact points of a wheel "
+        "(profile tables), m",
+    )
     max_step_halvings: int = Field(
         8, ge=0, le=30, description="continuation step halvings before giving up"
     )

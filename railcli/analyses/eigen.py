@@ -1,0 +1,320 @@
+"""``analysis = "eigen"``: hunting stability on tangent track (thesis §3.7, Chapter 5).
+
+Builds the two-axle truck (Chapter 3) or the 17-DOF car (Appendix C.6), solves the eigenvalue
+problem of eqs 3.24-3.25 over the speed range, tracks and labels the modes, and finds the
+critical speed (first zero crossing of a damping ratio, eq 3.28) and the 10 % modal speed.
+
+Tables: ``eigenvalues`` (speed_m_s, mode, label, real_1_s, imag_rad_s, frequency_hz,
+damping_ratio) and, when a critical speed exists, ``mode_shape`` at it (dof, amplitude,
+phase_deg).  ``run_batch`` gives the scalars of many cases at once (design sweeps).
+"""
+
+from __future__ import annotations
+
+from collections.abc import Sequence
+from typing import TYPE_CHECKING, Any
+
+import numpy as np
+
+from railcli.analyses.base import AnalysisResult, AnalysisSpec, Figure, RunContext, Scalar, Table
+from railcli.model.params import ModelParameters, ParameterBatch
+from railcli.model.statespace import LinearSystem, assemble_state
+from railcli.stability.critical import (
+    CriticalSpeeds,
+    batched_system,
+    build_system,
+    critical_speeds,
+)
+from railcli.stability.modes import label_mode, track_modes
+
+if TYPE_CHECKING:  # pragma: no cover
+    from railcli.case.schema import Case
+
+EQUATIONS_TRUCK = ["3.12", "3.13", "3.14", "3.15", "3.16", "3.17", "3.18", "3.19"]
+EQUATIONS_CAR = ["C-62", "C-63", "C-64", "C-65", "C-66", "C-67", "C-68", "C-69"]
+EQUATIONS_DAMPER = ["3.20", "3.21", "3.22"]
+EQUATIONS_COMMON = ["2.4", "3.23", "3.24", "3.25", "3.26", "3.27", "3.28"]
+
+
+def _equations(p: ModelParameters, model: str) -> list[str]:
+    eqs = list(EQUATIONS_TRUCK if model == "truck" else EQUATIONS_CAR)
+    if p.has_damper:
+        eqs += EQUATIONS_DAMPER
+    if p.truck_type in ("US", "USD"):
+        eqs += ["3.4", "3.6", "3.7a", "3.7b"]
+    return eqs + EQUATIONS_COMMON
+
+
+def _criteria(case: Case, cr: CriticalSpeeds, i: int = 0) -> tuple[dict[str, Scalar], list[str]]:
+    o = case.analysis.eigen
+    vc, vm = float(cr.critical_speed[i]), float(cr.modal_speed[i])
+    warnings = []
+    if cr.unstable_at_min[i]:
+        warnings.append(
+            f"unstable already at the lowest speed {o.speed_min:g} m/s (a low-speed instability, "
+            "e.g. Fig 3.14); critical_speed_m_s is the next stable-to-unstable crossing"
+        )
+    if not np.isfinite(vc):
+        warnings.append(
+            f"no critical speed: no damping ratio crosses zero between {o.speed_min:g} and "
+            f"{o.speed_max:g} m/s (not extrapolated; raise speed_max)"
+        )
+    if not np.isfinite(vm):
+        warnings.append(
+            f"no {o.modal_damping_target:.0%} modal speed in {o.speed_min:g}-{o.speed_max:g} m/s "
+            "(the hunting mode's damping ratio does not reach it in range)"
+        )
+    scal: dict[str, Scalar] = {
+        "critical_speed_m_s": round(vc, 4) if np.isfinite(vc) else None,
+        "modal10_speed_m_s": round(vm, 4) if np.isfinite(vm) else None,
+        "hunting_frequency_hz": (
+            round(float(cr.hunting_frequency_hz[i]), 5) if np.isfinite(vc) else None
+        ),
+        "min_damping_ratio": round(float(cr.min_damping[i]), 6),
+    }
+    return scal, warnings
+
+
+def run(case: Case, ctx: RunContext) -> AnalysisResult:
+    o = case.analysis.eigen
+    p = ModelParameters.from_case(case)
+    sysm = build_system(p, o.model)
+    ctx.log(f"eigen: {o.model} model, {sysm.n} coordinates, {sysm.n_state} states")
+    speeds = np.linspace(o.speed_min, o.speed_max, o.n_speeds)
+    tracks = track_modes(sysm, speeds)
+    cr = critical_speeds(
+        sysm, o.model, speed_min=o.speed_min, speed_max=o.speed_max, n_bracket=o.n_bracket,
+        tol=o.speed_tolerance, modal_target=o.modal_damping_target,
+    )
+    scalars, warnings = _criteria(case, cr)
+    vc = scalars["critical_speed_m_s"]
+    ev = tracks.eigenvalues  # (s, m)
+    s, m = ev.shape
+    tables = [
+        Table(
+            "eigenvalues",
+            {
+                "speed_m_s": np.repeat(speeds, m),
+                "mode": np.tile(np.arange(1, m + 1), s),
+                "label": np.tile(np.array(tracks.labels, dtype=object), s),
+                "real_1_s": ev.real.ravel(),
+                "imag_rad_s": ev.imag.ravel(),
+                "frequency_hz": tracks.frequency.ravel(),
+                "damping_ratio": tracks.damping.ravel(),
+            },
+        )
+    ]
+    crit_mode = None
+    # a crossing on the fine table grid below the bracketed one means the bracket missed it
+    zt = tracks.damping.min(axis=1)
+    first = np.where((zt[:-1] >= 0) & (zt[1:] < 0))[0]
+    if len(first) and (vc is None or speeds[first[0] + 1] < vc - o.speed_tolerance):
+        warnings.append(
+            f"the table grid shows a damping ratio crossing zero near {speeds[first[0] + 1]:.2f} "
+            f"m/s, below the bracketed critical speed: raise n_bracket ({o.n_bracket})"
+        )
+    if vc is not None:
+        lam_c = complex(cr.critical_eigenvalue[0])
+        A = sysm.state_matrix(float(vc))
+        w, v = np.linalg.eig(A)
+        j = int(np.argmin(np.abs(w - lam_c)))
+        shape = _coordinates(sysm, v[:, j])
+        crit_mode = label_mode(sysm, shape, w[j])
+        k = tracks.nearest(float(vc), lam_c)
+        scalars["critical_mode"] = crit_mode
+        scalars["critical_mode_index"] = k + 1
+        ref = int(np.argmax(np.abs(shape)))
+        rel = shape / shape[ref]
+        tables.append(
+            Table(
+                "mode_shape",
+                {
+                    "dof": list(sysm.dofs),
+                    "amplitude": np.round(np.abs(rel), 8),
+                    "phase_deg": np.round(np.degrees(np.angle(rel)), 4),
+                },
+            )
+        )
+    else:
+        scalars["critical_mode"] = None
+        scalars["critical_mode_index"] = None
+    scalars["model"] = o.model
+    scalars["n_dof"] = sysm.n - len(sysm.massless)
+    return AnalysisResult(
+        analysis="eigen",
+        scalars=scalars,
+        tables=tables,
+        warnings=warnings,
+        equations=_equations(p, o.model),
+        citations=["narayanaswamy1998", "wickens1965"],
+        solver={
+            "method": "numpy.linalg.eig (tracking) / stacked eigvals (criteria)",
+            "bracket_speeds": o.n_bracket,
+            "table_speeds": o.n_speeds,
+            "tolerance_m_s": o.speed_tolerance,
+            "eigenproblems": cr.eigenproblems,
+            "n_state": sysm.n_state,
+            "massless_coordinates": [sysm.dofs[i] for i in sysm.massless],
+        },
+        extra={"tracks": tracks, "critical": cr},
+    )
+
+
+def _coordinates(sysm: Any, vec: np.ndarray) -> np.ndarray:
+    ii, dd = sysm.inertial, sysm.massless
+    ni = len(ii)
+    q = np.zeros(sysm.n, dtype=complex)
+    q[list(ii)] = vec[ni:2 * ni]
+    if dd:
+        q[list(dd)] = vec[2 * ni:]
+    return q
+
+
+def _group_key(case: Case) -> tuple[Any, ...]:
+    o = case.analysis.eigen
+    t = case.truck
+    return (
+        o.model, t.type, t.direction, t.switched_dampers, bool(t.C_ppsi), o.speed_min,
+        o.speed_max, o.n_bracket, o.speed_tolerance, o.modal_damping_target,
+    )
+
+
+def run_batch(cases: Sequence[Case]) -> list[dict[str, Scalar]]:
+    """Scalar results of many cases: cases sharing model structure and speed grid are solved
+    together by stacked eigenvalue calls (one parameter batch per group)."""
+    out: list[dict[str, Scalar]] = [{} for _ in cases]
+    groups: dict[tuple[Any, ...], list[int]] = {}
+    for i, c in enumerate(cases):
+        groups.setdefault(_group_key(c), []).append(i)
+    for idx in groups.values():
+        case0 = cases[idx[0]]
+        o = case0.analysis.eigen
+        params = [ModelParameters.from_case(cases[i]) for i in idx]
+        sysm = batched_system(ParameterBatch.stack(params), o.model)
+        cr = critical_speeds(
+            sysm, o.model, speed_min=o.speed_min, speed_max=o.speed_max, n_bracket=o.n_bracket,
+            tol=o.speed_tolerance, modal_target=o.modal_damping_target,
+        )
+        labels = _critical_labels(sysm, cr)
+        for k, i in enumerate(idx):
+            scal, warns = _criteria(cases[i], cr, k)
+            scal["critical_mode"] = labels[k]
+            scal["warnings"] = "; ".join(warns) if warns else None
+            out[i] = scal
+    return out
+
+
+def _critical_labels(sysm: LinearSystem, cr: CriticalSpeeds) -> list[str | None]:
+    """Label of the critical mode of every batched point (one stacked eig call)."""
+    labels: list[str | None] = [None] * len(cr)
+    idx = np.where(np.isfinite(cr.critical_speed))[0]
+    if not len(idx):
+        return labels
+    parts = tuple(x[idx] for x in sysm.state_parts())
+    A = assemble_state(parts, cr.critical_speed[idx][:, None], len(sysm.inertial))[:, 0]
+    w, v = np.linalg.eig(A)
+    for k, i in enumerate(idx):
+        j = int(np.argmin(np.abs(w[k] - cr.critical_eigenvalue[i])))
+        one = LinearSystem(sysm.dofs, sysm.M[i], sysm.C0[i], sysm.C1[i], sysm.C2[i], sysm.K[i],
+                           sysm.massless)
+        labels[i] = label_mode(one, _coordinates(one, v[k][:, j]), w[k][j])
+    return labels
+
+
+# ----------------------------------------------------------------------------------- plots
+def plot(result: AnalysisResult, case: Case) -> list[Figure]:
+    import matplotlib
+
+    matplotlib.use("Agg")
+    from matplotlib.figure import Figure as MplFigure
+
+    tracks = result.extra["tracks"]
+    V = tracks.speeds
+    ev = tracks.eigenvalues
+    zeta, freq = tracks.damping, tracks.frequency
+    vc = result.scalars.get("critical_speed_m_s")
+    vm = result.scalars.get("modal10_speed_m_s")
+    kc = result.scalars.get("critical_mode_index")
+    kc = None if kc is None else int(kc) - 1
+    title = f"{case.case.name}: {case.truck.type} truck, {result.scalars.get('model')} model"
+    # show oscillatory modes with meaningful damping; overdamped real roots clutter the plots
+    show = [j for j in range(ev.shape[1]) if np.nanmax(np.abs(ev[:, j].imag)) > 1e-6]
+    figs = []
+
+    f1 = MplFigure(figsize=(8, 5.5), layout="constrained")
+    ax = f1.add_subplot()
+    for j in show:
+        if j != kc:
+            ax.plot(V, zeta[:, j], color="0.65", lw=0.8)
+    if kc is not None:
+        ax.plot(V, zeta[:, kc], color="C3", lw=2.2, label=f"critical mode: {tracks.labels[kc]}")
+    ax.axhline(0, color="k", lw=0.8)
+    ax.axhline(case.analysis.eigen.modal_damping_target, color="C0", lw=0.8, ls="--",
+               label=f"{case.analysis.eigen.modal_damping_target:.0%} damping")
+    if vc is not None:
+        ax.axvline(vc, color="C3", ls=":", lw=1)
+        ax.annotate(f"V_c = {vc:.2f} m/s", (vc, 0), xytext=(5, 10), textcoords="offset points",
+                    color="C3")
+    if vm is not None:
+        ax.axvline(vm, color="C0", ls=":", lw=1)
+        ax.annotate(f"10 % modal = {vm:.2f} m/s", (vm, 0.1), xytext=(5, 8),
+                    textcoords="offset points", color="C0")
+    ax.set_ylim(-0.3, 0.6)
+    ax.set_xlabel("speed V, m/s")
+    ax.set_ylabel("damping ratio ξ (eq 3.28), -")
+    ax.set_title(title)
+    ax.grid(alpha=0.3)
+    ax.legend(loc="upper right", fontsize=8)
+    figs.append(Figure("damping_ratio", f1, "eigenvalues"))
+
+    f2 = MplFigure(figsize=(8, 5.5), layout="constrained")
+    ax = f2.add_subplot()
+    for j in show:
+        if j != kc:
+            ax.plot(ev[:, j].real, ev[:, j].imag, color="0.65", lw=0.8)
+    if kc is not None:
+        sc = ax.scatter(ev[:, kc].real, ev[:, kc].imag, c=V, s=8, cmap="viridis", zorder=3)
+        ax.plot(ev[:, kc].real, ev[:, kc].imag, color="C3", lw=1.2, label=tracks.labels[kc])
+        f2.colorbar(sc, ax=ax, label="speed, m/s")
+        ax.legend(loc="upper left", fontsize=8)
+    ax.axvline(0, color="k", lw=0.8)
+    im = np.abs(ev[:, show].imag) if show else np.abs(ev.imag)
+    top = float(np.nanpercentile(im, 95)) * 1.3 if im.size else 1.0
+    ax.set_ylim(0, max(top, 1.0))
+    re = ev[:, show].real if show else ev.real
+    ax.set_xlim(max(float(np.nanmin(re)), -0.75 * top), max(float(np.nanmax(re)), 0) + 0.1 * top)
+    ax.set_xlabel("real part α, 1/s")
+    ax.set_ylabel("imaginary part β, rad/s")
+    ax.set_title(f"root locus, {V[0]:g}-{V[-1]:g} m/s")
+    ax.grid(alpha=0.3)
+    figs.append(Figure("root_locus", f2, "eigenvalues"))
+
+    f3 = MplFigure(figsize=(8, 5.5), layout="constrained")
+    ax = f3.add_subplot()
+    for j in show:
+        if j != kc:
+            ax.plot(V, freq[:, j], color="0.65", lw=0.8)
+    if kc is not None:
+        ax.plot(V, freq[:, kc], color="C3", lw=2.2, label=tracks.labels[kc])
+        ax.legend(loc="upper left", fontsize=8)
+    if vc is not None:
+        ax.axvline(vc, color="C3", ls=":", lw=1)
+    fsh = freq[:, show] if show else freq
+    ax.set_ylim(0, min(float(np.nanpercentile(fsh, 90)) * 1.5, float(np.nanmax(fsh))) or 1.0)
+    ax.set_xlabel("speed V, m/s")
+    ax.set_ylabel("natural frequency (eq 3.27), Hz")
+    ax.set_title(title)
+    ax.grid(alpha=0.3)
+    figs.append(Figure("frequency", f3, "eigenvalues"))
+    return figs
+
+
+SPEC = AnalysisSpec(
+    name="eigen",
+    description="hunting stability: eigenvalues, critical and 10 % modal speeds (truck or car)",
+    run=run,
+    plot=plot,
+    run_batch=run_batch,
+)
+
+__all__ = ["SPEC", "plot", "run", "run_batch"]

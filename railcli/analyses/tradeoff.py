@@ -1,0 +1,300 @@
+"""``analysis = "tradeoff"``: off-flange curving against hunting stability (§4.3, Figs 4.6-4.14).
+
+Over a log-spaced K_b × K_s grid: the critical speed of the two-axle truck (eigen model,
+:mod:`railcli.stability.critical`) and the off-flange curving limit (:mod:`railcli.curving.linear`,
+the model of ``[analysis.linear_curving]``).  Outputs: the map (contours of both, feasibility lines
+K_s = K_b/b² for C and K_s = K_b/(b² − a_s²) for US), the optimum K_b, K_s for the target critical
+speed (Table 4.1: the point of the V_cr = target contour with the largest off-flange curvature)
+and the frontier — largest off-flange curvature versus critical speed — of each truck type
+(Figs 4.13, 4.14).
+
+The grid goes through the sweep engine (:func:`railcli.sweep.engine.evaluate`, batched
+``run_batch`` of the eigen and linear_curving analyses) when the eigen analysis is available and
+``use_sweep_engine`` is set; otherwise the two batched solvers are called directly on the whole
+grid.  Contour points are refined by interpolating the critical speed along grid lines in log K
+and solving the curving limit exactly there.
+"""
+
+from __future__ import annotations
+
+import time
+
+import numpy as np
+
+from railcli.analyses.base import AnalysisResult, AnalysisSpec, Figure, RunContext, Table
+from railcli.case.schema import Case
+from railcli.curving.common import radius_to_degrees
+from railcli.model.params import ModelParameters
+
+EQUATIONS = ["4.1", "4.2", "4.3", "3.3", "3.11", "3.15", "C-70", "C-77", "D-1", "D-7", "3.23",
+             "3.28"]
+DEFAULT_US_A_S = 1.2  # m; CHOSEN: makes every US point of Table 4.1 feasible (eq 3.11)
+
+
+def _base_for(case: Case, typ: str) -> Case:
+    """The case with its truck replaced by type ``typ`` (generalized stiffnesses kept)."""
+    t = case.truck
+    o = case.analysis.tradeoff
+    a_s = 0.0
+    if typ == "US":
+        a_s = o.us_a_s if o.us_a_s is not None else (t.a_s if t.type == "US" and t.a_s else
+                                                     DEFAULT_US_A_S)
+    K_b = t.K_b if t.K_b is not None else 1e6
+    K_s = min(t.K_s if t.K_s is not None else 1e5, 0.5 * K_b / (case.vehicle.b**2 - a_s**2))
+    data = case.model_dump(by_alias=True)
+    data["truck"] = {"type": typ, "K_b": K_b, "K_s": K_s, "a_s": a_s if typ == "US" else None}
+    if typ in ("R", "UW") and t.type == typ and t.K_py is not None:
+        data["truck"]["K_py"] = t.K_py
+    return Case.model_validate(data)
+
+
+def _critical_direct(case: Case, Kb: np.ndarray, Ks: np.ndarray) -> np.ndarray:
+    from railcli.model.params import ParameterBatch
+    from railcli.stability.critical import critical_speeds
+
+    e = case.analysis.eigen
+    p = ModelParameters.from_case(case)
+    batch = ParameterBatch.generalized(p, K_b=Kb, K_s=Ks, a_s=np.full(Kb.shape, p.a_s))
+    cs = critical_speeds(batch, "truck", speed_min=e.speed_min, speed_max=e.speed_max,
+                         n_bracket=40, tol=e.speed_tolerance, modal_target=None)
+    return cs.critical_speed
+
+
+def _offflange_direct(case: Case, Kb: np.ndarray, Ks: np.ndarray) -> np.ndarray:
+    from railcli.analyses.linear_curving import build_model
+    from railcli.curving.linear import offflange_curvature
+
+    p = ModelParameters.from_case(case)
+    m = build_model(case, p, K_b=Kb, K_s=Ks, a_s=np.full(Kb.shape, p.a_s))
+    s = 1.0 if case.track.hand == "right" else -1.0
+    k = offflange_curvature(m, s * case.track.cant_deficiency)
+    return radius_to_degrees(1.0 / k)
+
+
+def _engine_available() -> bool:
+    from railcli.analyses import registry
+
+    try:
+        return registry.get("eigen").run_batch is not None
+    except Exception:  # noqa: BLE001 - not there yet
+        return False
+
+
+def evaluate_map(case: Case, Kb: np.ndarray, Ks: np.ndarray, ctx: RunContext | None = None,
+                 use_engine: bool = True) -> tuple[np.ndarray, np.ndarray, str]:
+    """Critical speed (m/s) and off-flange curvature (degrees) at design points (Kb, Ks)."""
+    if use_engine and _engine_available():
+        from railcli.sweep.engine import evaluate
+
+        pts = [{"truck.K_b": float(a), "truck.K_s": float(b), "analysis.eigen.model": "truck"}
+               for a, b in zip(Kb.ravel(), Ks.ravel(), strict=True)]
+        rec = evaluate(case, pts, analyses=["eigen", "linear_curving"], jobs=1,
+                       on_invalid="record")
+        v = np.array([r.get("critical_speed_m_s") if r["status"] == "ok" else None for r in rec],
+                     dtype=float)
+        d = np.array([r.get("offflange_curvature_deg") if r["status"] == "ok" else None
+                      for r in rec], dtype=float)
+        miss = ~np.isfinite(d) & np.array([r["status"] != "invalid" for r in rec])
+        if np.any(miss):  # points whose eigen run failed still have a curving limit
+            d[miss] = _offflange_direct(case, Kb.ravel()[miss], Ks.ravel()[miss])
+        return v.reshape(Kb.shape), d.reshape(Kb.shape), "railcli.sweep.engine.evaluate"
+    v = _critical_direct(case, Kb.ravel(), Ks.ravel()).reshape(Kb.shape)
+    d = _offflange_direct(case, Kb.ravel(), Ks.ravel()).reshape(Kb.shape)
+    return v, d, "direct batched solvers"
+
+
+def _feasible(typ: str, Kb, Ks, b: float, a_s: float):
+    if typ == "C":
+        return Ks < Kb / b**2
+    if typ == "US":
+        return Ks < Kb / (b**2 - a_s**2)
+    return np.ones(np.shape(Kb), bool)
+
+
+def contour_points(Kb_ax, Ks_ax, V, target: float):
+    """Points (K_b, K_s) on V = target, interpolated in log K along both grid directions."""
+    lk, ls = np.log(Kb_ax), np.log(Ks_ax)
+    out_b, out_s = [], []
+    for axis in (0, 1):
+        Vv = V if axis == 0 else V.T
+        lo, other = (lk, ls) if axis == 0 else (ls, lk)
+        f = Vv - target
+        ok = np.isfinite(f[:-1]) & np.isfinite(f[1:]) & (f[:-1] * f[1:] <= 0) & (f[:-1] != f[1:])
+        i, j = np.nonzero(ok)
+        t = f[i, j] / (f[i, j] - f[i + 1, j])
+        x = lo[i] + t * (lo[i + 1] - lo[i])
+        if axis == 0:
+            out_b.append(x)
+            out_s.append(other[j])
+        else:
+            out_s.append(x)
+            out_b.append(other[j])
+    return np.exp(np.concatenate(out_b)), np.exp(np.concatenate(out_s))
+
+
+def type_map(case: Case, typ: str, n_b: int, n_s: int, ctx: RunContext,
+             use_engine: bool) -> dict:
+    """Critical speed and off-flange maps of one truck type on the configured grid."""
+    o = case.analysis.tradeoff
+    c = _base_for(case, typ)
+    b = c.vehicle.b
+    a_s = c.truck.a_s or 0.0
+    Kb_ax = np.logspace(np.log10(o.K_b_min), np.log10(o.K_b_max), n_b)
+    if typ == "UW":  # K_b line at K_s = uw_K_s (§4.3, Figs 4.11, 4.12)
+        Ks_ax = np.array([o.uw_K_s * 0.999, o.uw_K_s])
+    else:
+        Ks_ax = np.logspace(np.log10(o.K_s_min), np.log10(o.K_s_max), n_s)
+    KB, KS = np.meshgrid(Kb_ax, Ks_ax, indexing="ij")
+    feas = _feasible(typ, KB, KS, b, a_s)
+    V, D, how = evaluate_map(c, KB, KS, ctx, use_engine)
+    return {"case": c, "typ": typ, "V": np.where(feas, V, np.nan),
+            "D": np.where(feas, D, np.nan), "Kb": Kb_ax, "Ks": Ks_ax, "a_s": a_s, "how": how}
+
+
+def frontier_rows(mp: dict, speeds) -> list[tuple]:
+    """Largest off-flange curvature on each critical-speed contour (type, V, D, K_b, K_s)."""
+    c, typ = mp["case"], mp["typ"]
+    b, a_s = c.vehicle.b, mp["a_s"]
+    rows = []
+    for Vt in speeds:
+        cb, cs_ = contour_points(mp["Kb"], mp["Ks"], mp["V"], Vt)
+        keep = _feasible(typ, cb, cs_, b, a_s)
+        cb, cs_ = cb[keep], cs_[keep]
+        best = (np.nan, np.nan, np.nan)
+        if len(cb):
+            d = _offflange_direct(c, cb, cs_)
+            if np.any(np.isfinite(d)):
+                j = int(np.nanargmax(d))
+                best = (float(d[j]), float(cb[j]), float(cs_[j]))
+        rows.append((typ, float(Vt), *best))
+    return rows
+
+
+def run(case: Case, ctx: RunContext) -> AnalysisResult:
+    o = case.analysis.tradeoff
+    res = AnalysisResult("tradeoff", equations=list(EQUATIONS),
+                         citations=["narayanaswamy1998", "wickens1965", "vermeulen1964"])
+    typ = case.truck.type
+    if typ not in ("C", "R", "US", "UW"):
+        raise ValueError(f"the trade-off covers the two-axle trucks C, R, US, UW, not {typ}")
+    t0 = time.perf_counter()
+    main = type_map(case, typ, o.n_K_b, o.n_K_s, ctx, o.use_sweep_engine)
+    main_rows = frontier_rows(main, [o.target_speed])
+    t_map = time.perf_counter() - t0
+    ctx.log(f"trade-off map {o.n_K_b}×{o.n_K_s} ({typ}): {t_map:.2f} s via {main['how']}")
+    KB, KS = np.meshgrid(main["Kb"], main["Ks"], indexing="ij")
+    res.tables.append(Table("tradeoff_map", {
+        "K_b_N_m_rad": KB.ravel(), "K_s_N_m": KS.ravel(),
+        "critical_speed_m_s": main["V"].ravel(), "offflange_curvature_deg": main["D"].ravel(),
+    }))
+    _, Vt, Dopt, Kbopt, Ksopt = main_rows[0]
+    res.scalars.update({
+        "target_speed_m_s": Vt,
+        "optimum_K_b_N_m_rad": Kbopt if np.isfinite(Kbopt) else None,
+        "optimum_K_s_N_m": Ksopt if np.isfinite(Ksopt) else None,
+        "optimum_offflange_curvature_deg": Dopt if np.isfinite(Dopt) else None,
+        "map_time_s": t_map,
+    })
+    if not np.isfinite(Dopt):
+        res.warnings.append(f"no design on the grid reaches the target critical speed {Vt} m/s")
+    # frontier of every truck type (Figs 4.13, 4.14) and the Table 4.1 optimum of each
+    rows, opt_rows = [], []
+    speeds = sorted(set(o.frontier_speeds) | {o.target_speed})
+    for tt in o.truck_types:
+        mp = main if tt == typ else type_map(case, tt, o.n_K_b, o.n_K_s, ctx,
+                                             o.use_sweep_engine)
+        for r in frontier_rows(mp, speeds):
+            if r[1] in o.frontier_speeds:
+                rows.append(r)
+            if r[1] == o.target_speed:
+                opt_rows.append((*r, mp["a_s"]))
+    res.tables.append(Table("frontier", {
+        "truck_type": [r[0] for r in rows], "critical_speed_m_s": [r[1] for r in rows],
+        "max_offflange_curvature_deg": [r[2] for r in rows],
+        "K_b_N_m_rad": [r[3] for r in rows], "K_s_N_m": [r[4] for r in rows],
+    }))
+    res.tables.append(Table("optimum", {
+        "truck_type": [r[0] for r in opt_rows], "critical_speed_m_s": [r[1] for r in opt_rows],
+        "K_b_N_m_rad": [r[3] for r in opt_rows], "K_s_N_m": [r[4] for r in opt_rows],
+        "a_s_m": [r[5] for r in opt_rows],
+        "offflange_curvature_deg": [r[2] for r in opt_rows],
+    }))
+    for r in opt_rows:
+        res.scalars[f"optimum_{r[0]}_offflange_curvature_deg"] = r[2] if np.isfinite(r[2]) else None
+    res.solver = {"grid": [o.n_K_b, o.n_K_s], "evaluation": main["how"],
+                  "curving_model": case.analysis.linear_curving.model,
+                  "us_a_s_m": next((r[5] for r in opt_rows if r[0] == "US"), None)}
+    main = {k: v for k, v in main.items() if k != "case"}
+    res.extra.update({"map": main, "truck_type": typ, "b": case.vehicle.b,
+                      "lam": case.wheel_rail.conicity})
+    return res
+
+
+def plot(result: AnalysisResult, case: Case) -> list[Figure]:
+    import matplotlib
+
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+
+    figs: list[Figure] = []
+    m = result.extra["map"]
+    typ, b, lam = result.extra["truck_type"], result.extra["b"], result.extra["lam"]
+    KB, KS = np.meshgrid(m["Kb"], m["Ks"], indexing="ij")
+    fig, ax = plt.subplots(figsize=(7, 5.5))
+    if len(m["Ks"]) > 2:
+        cv = ax.contour(KB, KS, m["V"], levels=np.arange(20, 160, 10), colors="C0",
+                        linewidths=0.9)
+        ax.clabel(cv, fmt="%g m/s", fontsize=7)
+        cd = ax.contour(KB, KS, m["D"], levels=[1, 1.5, 2, 2.5, 3, 3.5, 4, 5, 6, 8, 10],
+                        colors="C3", linestyles="--", linewidths=0.9)
+        ax.clabel(cd, fmt="%g°", fontsize=7)
+        kb = np.asarray(m["Kb"])
+        if typ == "C":
+            ax.plot(kb, kb / b**2, "k-.", lw=1, label="K_s = K_b/b² (C limit, eq 3.3)")
+        if typ == "US":
+            a_s = m["a_s"]
+            ax.plot(kb, kb / (b**2 - a_s**2), "k-.", lw=1,
+                    label=f"K_s = K_b/(b² − a_s²), a_s = {a_s:g} m (eq 3.11)")
+        ob, os_ = result.scalars.get("optimum_K_b_N_m_rad"), result.scalars.get("optimum_K_s_N_m")
+        if ob is not None:
+            ax.plot([ob], [os_], "ko", ms=5, label=(
+                f"optimum for {result.scalars['target_speed_m_s']:g} m/s: "
+                f"{result.scalars['optimum_offflange_curvature_deg']:.2f}°"))
+        ax.plot([], [], "C0-", label="critical speed (m/s)")
+        ax.plot([], [], "C3--", label="off-flange limit (degrees)")
+        ax.set_ylim(m["Ks"][0], m["Ks"][-1])
+        ax.set(xscale="log", yscale="log", xlabel="bending stiffness K_b (N·m/rad)",
+               ylabel="shear stiffness K_s (N/m)",
+               title=f"Trade-off, {typ} truck, λ = {lam:g} (Figs 4.6-4.12)")
+        ax.legend(fontsize=7, loc="lower right")
+    else:  # UW: the K_b line
+        ax.semilogx(m["Kb"], m["D"][:, -1], "C3", label="off-flange limit (degrees)")
+        ax2 = ax.twinx()
+        ax2.semilogx(m["Kb"], m["V"][:, -1], "C0", label="critical speed (m/s)")
+        ax.set(xlabel="bending stiffness K_b (N·m/rad)", ylabel="curvature (degrees)",
+               title=f"Trade-off, UW truck, K_s = {m['Ks'][-1]:.3g} N/m, λ = {lam:g}")
+        ax2.set_ylabel("critical speed (m/s)")
+    ax.grid(True, which="both", alpha=0.2)
+    figs.append(Figure("tradeoff_map", fig, "tradeoff_map"))
+
+    fr = result.table("frontier").columns
+    fig, ax = plt.subplots(figsize=(6, 4.5))
+    types = list(dict.fromkeys(fr["truck_type"]))
+    for i, t in enumerate(types):
+        sel = [k for k, x in enumerate(fr["truck_type"]) if x == t]
+        ax.plot([fr["critical_speed_m_s"][k] for k in sel],
+                [fr["max_offflange_curvature_deg"][k] for k in sel], "o-", color=f"C{i}",
+                label=f"{t} truck")
+    ax.set(xlabel="critical speed (m/s)", ylabel="max curvature without flanging (degrees)",
+           title=f"Trade-off comparison, λ = {lam:g} (Figs 4.13, 4.14)")
+    ax.grid(True, alpha=0.3)
+    ax.legend()
+    figs.append(Figure("frontier", fig, "frontier"))
+    return figs
+
+
+SPEC = AnalysisSpec(
+    name="tradeoff",
+    description="curving/stability trade-off on the K_b-K_s plane (Ch. 4, Figs 4.6-4.14)",
+    run=run, plot=plot,
+)

@@ -1,0 +1,51 @@
+"""``railcli profiles``: generate the nominal profiles, plot one profile file."""
+
+from __future__ import annotations
+
+from pathlib import Path
+
+import typer
+
+from railcli.contact.generate import default_directory, write_profiles
+from railcli.contact.profile import ProfileError, read_profile
+
+profiles_app = typer.Typer(help="Wheel and rail profiles: generate the nominal ones, show one.")
+
+
+@profiles_app.command("generate")
+def generate_cmd(
+    directory: Path = typer.Option(None, "--dir", help="output directory (default: profiles/)"),
+) -> None:
+    """Write S1002, UIC60, AAR 1:20 and cone profiles (SIMPACK format)."""
+    for p in write_profiles(directory or default_directory()):
+        typer.echo(str(p))
+
+
+@profiles_app.command("show")
+def show_cmd(
+    file: Path = typer.Argument(..., help="profile file (.prw .prr .whl .ban .txt .dat .csv)"),
+    out: Path = typer.Option(None, "--out", help="PNG to write (default: FILE.png)"),
+    kind: str = typer.Option(None, "--kind", help="wheel | rail (default: from the file)"),
+) -> None:
+    """Plot a profile in railcli's internal convention."""
+    import matplotlib
+
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+
+    try:
+        prof = read_profile(file, kind)  # type: ignore[arg-type]
+    except ProfileError as exc:
+        typer.echo(f"error: {exc}", err=True)
+        raise typer.Exit(2) from None
+    s, z = prof.mm()
+    fig, ax = plt.subplots(figsize=(8, 4), constrained_layout=True)
+    ax.plot(s, z, "k-")
+    ax.set_aspect("equal", adjustable="datalim")
+    ax.set_xlabel("y toward the field side (mm)")
+    ax.set_ylabel("z up (mm)")
+    ax.set_title(f"{prof.kind}: {file.name}  {prof.comment}")
+    ax.grid(alpha=0.3)
+    target = out or file.with_suffix(file.suffix + ".png")
+    fig.savefig(target, dpi=110)
+    typer.echo(f"{target}  ({prof.kind}, {len(s)} points, y {s[0]:.2f} ... {s[-1]:.2f} mm)")

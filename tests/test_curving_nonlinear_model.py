@@ -1,0 +1,138 @@
+"""Nonlinear steady-state curving (thesis Ch. 6): linear limit, mirror symmetry, body balances,
+yaw break-away, flange-climb flag, non-convergence."""
+
+from __future__ import annotations
+
+from pathlib import Path
+
+import numpy as np
+import pytest
+
+from railcli.analyses.base import SolverError
+from railcli.case.loader import load_case
+from railcli.curving import linear
+from railcli.curving.nonlinear import (
+    build_model,
+    curvature_of,
+    curving_table,
+    nadal_limit,
+    relative_balance,
+    solve_curving,
+)
+from railcli.model.params import G_ACC, ModelParameters
+
+CASES = Path(__file__).resolve().parents[1] / "cases"
+DESIGNS = ["designs/c_80_half.toml", "designs/usd_80_half.toml", "designs/r_80_full.toml",
+           "designs/cd_60_full.toml"]
+
+
+def _solve(rel: str, D, *sets: str):
+    lc = load_case(CASES / rel, list(sets))
+    model, _ = build_model(lc.case, lc.path.parent)
+    sol = solve_curving(model, np.asarray(D, float))
+    return lc.case, model, sol
+
+
+@pytest.mark.parametrize("rel", DESIGNS)
+def test_small_curvature_agrees_with_linear_model(rel):
+    """Tread contact, small creepages: the nonlinear model is the linear one of App. C.7."""
+    D = np.array([0.25, 0.5])
+    case, model, sol = _solve(rel, D)
+    cols, _ = curving_table(model, sol)
+    p = ModelParameters.from_case(case)
+    lm = linear.CurvingModel.build(p, model="halfcar", saturation=True, law=case.creep.law)
+    ls = linear.solve(lm, curvature_of(D), 0.0, flange="free")
+    aoa = ls.aoa(p.b) * 1e3
+    pairs = {
+        "y_lead": (cols["y_lead_mm"], ls.y[:, 0] * 1e3),
+        "y_trail": (cols["y_trail_mm"], ls.y[:, 1] * 1e3),
+        "aoa_lead": (cols["aoa_lead_mrad"], aoa[:, 0]),
+        "centre_plate": (cols["centre_plate_moment_Nm"], ls.centre_plate_moment),
+    }
+    for name, (nl, lin) in pairs.items():
+        np.testing.assert_allclose(nl, lin, rtol=0.02, err_msg=name)
+    # the trailing AOA may be near zero: compare it on the scale of the leading one
+    np.testing.assert_allclose(cols["aoa_trail_mrad"], aoa[:, 1], atol=0.02 * np.max(aoa[:, 0]))
+
+
+def test_left_and_right_hand_curves_mirror():
+    D = [2.0, 8.0, 12.0]
+    _, mr, sr = _solve("designs/cd_80_half.toml", D, "track.cant_deficiency=0.03")
+    _, ml, sl = _solve("designs/cd_80_half.toml", D, "track.cant_deficiency=0.03",
+                       "track.hand=left")
+    # y, ψ flip sign; β̂ is unchanged; left and right normal loads swap
+    flip = np.array([-1, -1, 1, 0, 0] * 2 + [-1, -1, -1, -1], float)
+    Xr, Xl = sr.X, sl.X
+    for i in (0, 5):
+        np.testing.assert_allclose(Xl[:, i + 3], Xr[:, i + 4], rtol=1e-7)
+        np.testing.assert_allclose(Xl[:, i + 4], Xr[:, i + 3], rtol=1e-7)
+    m = flip != 0
+    np.testing.assert_allclose(Xl[:, m], (flip * Xr)[:, m], rtol=1e-6, atol=1e-10)
+    cr, _ = curving_table(mr, sr)
+    cl, _ = curving_table(ml, sl)
+    for k in ("aoa_lead_mrad", "lateral_force_lead_high_N", "wear_index_truck_Nm_m", "lv_max"):
+        np.testing.assert_allclose(cl[k], cr[k], rtol=1e-6, err_msg=k)
+    assert np.all(cr["flange_contact_lead_high"][1:])  # 8° and 12°: flanging on the high rail
+
+
+@pytest.mark.parametrize("rel", ["designs/c_80_full.toml", "designs/usd_80_half.toml",
+                                 "designs/r_60_half.toml"])
+def test_every_body_balances_at_the_solution(rel):
+    """Net force and moment of each body < 1e-6 of the forces acting on it, and two whole-body
+    balances recomputed here from the contact forces alone (internal suspension forces cancel):
+    the truck's yaw moment about its centre (eq 6.3) and the vehicle's lateral force."""
+    D = np.linspace(1.0, 15.0, 8)
+    case, model, sol = _solve(rel, D, "track.cant_deficiency=0.05")
+    assert np.all(relative_balance(model, sol.X, sol.kappa) < 1e-6)
+    p = model.p
+    bf = model.forces(sol.X, sol.kappa)
+    c = bf.contacts
+    fy = np.sum(c.force[1], axis=(-1, -2))  # (n, 2) per wheelset
+    fz = np.sum(c.force[2], axis=(-1, -2))
+    mz = np.sum(c.moment[2], axis=(-1, -2))
+    ay = model.hand * G_ACC * case.track.cant_deficiency
+    # eq 6.3: M_cp + Σ x_i F_i + Σ M_wi = 0 (wheelset inertia forces at ±b cancel)
+    yaw = bf.secondary_yaw + p.b * (fy[:, 0] - fy[:, 1]) + mz[:, 0] + mz[:, 1]
+    yaw_scale = np.abs(bf.secondary_yaw) + p.b * np.sum(np.abs(fy), -1) + np.sum(np.abs(mz), -1)
+    assert np.all(np.abs(yaw) < 1e-6 * yaw_scale)
+    # whole half car, lateral: rails balance the unbalanced lateral acceleration of all masses
+    lat = np.sum(fy, -1) + (2 * p.M_w + p.M_t + 0.5 * p.M_c) * ay
+    assert np.all(np.abs(lat) < 1e-6 * np.sum(np.abs(c.force[1]), axis=(-1, -2, -3)))
+    # each wheelset carries its axle load
+    np.testing.assert_allclose(fz, p.W_A, rtol=1e-6)
+
+
+def test_secondary_yaw_breaks_away_at_the_centre_plate_torque():
+    D = np.linspace(0.5, 12.0, 24)
+    case, model, sol = _solve("designs/c_80_half.toml", D)
+    cols, _ = curving_table(model, sol)
+    M = np.asarray(cols["centre_plate_moment_Nm"])
+    T = case.vehicle.T_spsi
+    assert np.all(np.abs(M) <= T * (1 + 1e-12))
+    assert np.isclose(M[-1], T) and cols["yaw_breakaway"][-1]  # slipping on 12° (§6.2)
+    assert not cols["yaw_breakaway"][0] and abs(M[0]) < T  # sticking on 0.5°
+
+
+def test_nadal_limit_values():
+    """facts.md §6: 70° → 0.947 (μ 0.5), 1.342 (μ 0.3); 75° → 1.801 (μ 0.25)."""
+    np.testing.assert_allclose(
+        nadal_limit(np.radians([70.0, 70.0, 75.0]), np.array([0.5, 0.3, 0.25])),
+        [0.947, 1.342, 1.801], atol=1e-3)
+
+
+def test_flange_climbing_is_flagged_only_above_nadal():
+    D = [12.0]
+    _, m70, s70 = _solve("designs/c_80_half.toml", D)
+    c70, _ = curving_table(m70, s70)
+    _, m45, s45 = _solve("designs/c_80_half.toml", D, "analysis.nonlinear_curving.flange_angle_deg=45")
+    c45, _ = curving_table(m45, s45)
+    assert not c70["flange_climb"][0] and c70["lv_max"][0] < c70["nadal_limit"][0]
+    assert c45["flange_climb"][0] and c45["lv_max"][0] > c45["nadal_limit"][0]
+
+
+def test_no_equilibrium_raises_solver_error():
+    """A 5° 'flange' with μ = 0.02 cannot hold 0.15 rad of cant deficiency."""
+    with pytest.raises(SolverError, match="did not converge"):
+        _solve("designs/c_80_half.toml", np.linspace(0.5, 15, 30),
+               "analysis.nonlinear_curving.flange_angle_deg=5", "creep.mu=0.02",
+               "track.cant_deficiency=0.15")
