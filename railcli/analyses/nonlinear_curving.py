@@ -310,12 +310,14 @@ def _comparison_figures(result: AnalysisResult, case: Case, plt: Any) -> list[Fi
         groups.setdefault(c_.creep.kalker_fraction, []).append((name, c_, r))
     figs = []
     quantities = (
-        ("aoa", "aoa_lead_mrad", "lead axle angle of attack (mrad)", 1.0),
-        ("lateral_force", "lateral_force_lead_high_N", "lead high-rail lateral force (kN)", 1e-3),
-        ("wear", "wear_index_truck_Nm_m", "wear index per truck (N·m/m)", 1.0),
+        ("aoa", "aoa_lead_mrad", "lead axle angle of attack (mrad)", 1.0, (6.3, 6.4)),
+        ("lateral_force", "lateral_force_lead_high_N", "lead high-rail lateral force (kN)", 1e-3,
+         (6.5, 6.6)),
+        ("wear", "wear_index_truck_Nm_m", "wear index per truck (N·m/m)", 1.0, (6.7, 6.8)),
     )
-    for key, col, ylabel, f in quantities:
+    for key, col, ylabel, f, thesis_figs in quantities:
         for frac in sorted(groups, reverse=True):
+            fig_no = {1.0: thesis_figs[0], 0.5: thesis_figs[1]}.get(frac)
             fig, ax = plt.subplots(figsize=(7.5, 5.5), constrained_layout=True)
             for name, c_, r in groups[frac]:
                 cc = r["columns"]
@@ -325,8 +327,9 @@ def _comparison_figures(result: AnalysisResult, case: Case, plt: Any) -> list[Fi
             ax.set_ylabel(ylabel)
             ax.grid(alpha=0.3)
             ax.legend(fontsize=8)
-            ax.set_title(f"{ylabel.split(' (')[0]}, {frac:.0%} Kalker creep coefficients "
-                         f"(cf. thesis Figs 6.3-6.8)", fontsize=10)
+            ref = f" (cf. thesis Fig {fig_no} for the 80 m/s designs)" if fig_no else ""
+            ax.set_title(f"{ylabel.split(' (')[0]}, {frac:.0%} Kalker creep coefficients{ref}",
+                         fontsize=10)
             figs.append(Figure(f"compare_{key}_{int(round(frac * 100))}pct", fig,
                                "curving_comparison"))
     return figs

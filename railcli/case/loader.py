@@ -217,11 +217,14 @@ def validation_faults(exc: ValidationError, file: str) -> list[Fault]:
     return faults
 
 
-def validate_data(data: dict[str, Any], file: str) -> Case:
+def validate_data(data: dict[str, Any], file: str, source_dir: Path | None = None) -> Case:
+    """Validate raw tables; ``source_dir`` is where relative profile paths point."""
     try:
-        return Case.model_validate(data)
+        case = Case.model_validate(data)
     except ValidationError as exc:
         raise CaseError(validation_faults(exc, file)) from None
+    case._source_dir = source_dir if source_dir is not None else Path(file).resolve().parent
+    return case
 
 
 def load_case(path: str | Path, overrides: list[str] | tuple[str, ...] = ()) -> LoadedCase:
@@ -229,7 +232,7 @@ def load_case(path: str | Path, overrides: list[str] | tuple[str, ...] = ()) -> 
     p = Path(path)
     data, files = resolve_extends(p)
     data = apply_overrides(data, overrides)
-    case = validate_data(data, str(p))
+    case = validate_data(data, str(p), p.resolve().parent)
     _check_files(case, p)
     return LoadedCase(case=case, path=p.resolve(), raw=data, sources=files)
 

@@ -10,7 +10,9 @@ from __future__ import annotations
 import math
 from typing import Annotated, Any, Literal
 
-from pydantic import BeforeValidator, Field, field_validator, model_validator
+from pathlib import Path
+
+from pydantic import BeforeValidator, Field, PrivateAttr, field_validator, model_validator
 
 from railcli.case.base import Section
 from railcli.case.options.curving import (
@@ -421,6 +423,13 @@ class Case(Section):
     output: Output = Field(default_factory=Output)
     expect: dict[str, Expectation] = Field(default_factory=dict)
     sweep: Sweep | None = None
+    #: directory of the case file (profile paths are relative to it); set by the loader
+    _source_dir: Path | None = PrivateAttr(default=None)
+
+    @property
+    def source_dir(self) -> Path:
+        """Directory profile paths are resolved against (the working directory if unknown)."""
+        return self._source_dir if self._source_dir is not None else Path.cwd()
 
     @field_validator("expect")
     @classmethod

@@ -106,8 +106,6 @@ class ContactTable:
     #: wheel / rail curves and placements for plots (not interpolated)
     placement: dict[str, Any] = field(default_factory=dict, repr=False)
 
-    _ARRAYS = ()  # filled below
-
     @property
     def delta_r(self) -> np.ndarray:
         return self.r_left - self.r_right

@@ -63,7 +63,7 @@ MINIPROF_TAPE_X = 0.070
 SHAPE_MARGIN = 3e-3
 
 
-def _INTERP(s, z):  # noqa: N802
+def _INTERP(s, z):  # noqa: N802  (CubicSpline; RAILCLI_INTERP=akima for makima)
     import os
     if os.environ.get("RAILCLI_INTERP") == "akima":
         return Akima1DInterpolator(s, z, method="makima")

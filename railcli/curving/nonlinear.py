@@ -122,6 +122,8 @@ def _solve_point(model: TruckHalfCarModel, Z0: np.ndarray, kappa: float, tol: fl
     Z, nr, it, ok = _newton(model, Z0, kappa, tol)
     if ok:
         return Z, nr, it, "newton"
+    if not np.all(np.isfinite(model.residual_scaled(Z0, kappa))):
+        return Z, nr, it, "failed"  # the start is off the contact table: halve the step
 
     def fun(z: np.ndarray) -> np.ndarray:
         return model.residual_scaled(z, kappa)
@@ -129,16 +131,20 @@ def _solve_point(model: TruckHalfCarModel, Z0: np.ndarray, kappa: float, tol: fl
     def jac(z: np.ndarray) -> np.ndarray:
         return _fd_jacobian(model, z, kappa, fun(z))
 
-    sol = so.root(fun, Z0, jac=jac, method="hybr", options={"xtol": 1e-13})
-    Z1 = sol.x
-    Z1, nr1, it1, ok1 = _newton(model, Z1, kappa, tol, max_iter=10)
-    if ok1:
-        return Z1, nr1, it + sol.nfev + it1, "hybr"
-    ls = so.least_squares(fun, Z0, jac=jac, method="lm", xtol=1e-15, ftol=1e-15, gtol=1e-15)
+    with np.errstate(all="ignore"):
+        sol = so.root(fun, Z0, jac=jac, method="hybr", options={"xtol": 1e-13})
+    if np.all(np.isfinite(sol.x)):
+        Z1, nr1, it1, ok1 = _newton(model, sol.x, kappa, tol, max_iter=10)
+        if ok1:
+            return Z1, nr1, it + sol.nfev + it1, "hybr"
+    try:
+        ls = so.least_squares(fun, Z0, jac=jac, method="lm", xtol=1e-15, ftol=1e-15, gtol=1e-15)
+    except ValueError:  # residual not finite along the way
+        return Z, nr, it, "failed"
     Z2, nr2, it2, ok2 = _newton(model, ls.x, kappa, tol, max_iter=10)
     if ok2:
         return Z2, nr2, it + ls.nfev + it2, "least_squares"
-    return Z2, min(nr, nr1, nr2), it, "failed"
+    return Z2, min(nr, nr2), it, "failed"
 
 
 def solve_curving(

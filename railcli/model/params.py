@@ -15,12 +15,48 @@ from typing import TYPE_CHECKING, Any
 
 import numpy as np
 
+import numpy as np
+
+from railcli.contact.geometry import resolve_profile_path
 from railcli.model.suspension import resolve_primary
 
 if TYPE_CHECKING:  # pragma: no cover
     from railcli.case.schema import Case
+    from railcli.contact.conicity import LinearGeometry
 
 G_ACC = 9.81
+
+
+def linear_geometry_from_profiles(case: Case) -> LinearGeometry:
+    """λ, δ0, Δ, Γ fitted to the case's profiles (eqs 2.1-2.3), cached per geometry."""
+    wr = case.wheel_rail
+    names = (wr.wheel_profile, wr.rail_profile, wr.wheel_profile_right, wr.rail_profile_right)
+    files = tuple(
+        None if n is None else _stamp(resolve_profile_path(n, case.source_dir)) for n in names
+    )
+    key = (files, wr.r0, wr.flange_back, wr.tape_offset, wr.track_gauge, wr.gauge_height,
+           wr.rail_inclination, wr.rail_inclined_in_file, wr.fit_amplitude, case.vehicle.a)
+    return _linear_geometry(key, case)
+
+
+def _stamp(path: Path) -> tuple[str, float, int]:
+    st = path.stat()
+    return (str(path), st.st_mtime, st.st_size)
+
+
+_GEOMETRY_CACHE: dict[tuple, LinearGeometry] = {}
+
+
+def _linear_geometry(key: tuple, case: Case) -> LinearGeometry:
+    if key not in _GEOMETRY_CACHE:
+        from railcli.contact.conicity import linearize
+        from railcli.contact.geometry import contact_table_from_case
+
+        amp = case.wheel_rail.fit_amplitude
+        y = np.linspace(-amp, amp, 61)
+        table, _ = contact_table_from_case(case, case.source_dir, y=y)
+        _GEOMETRY_CACHE[key] = linearize(table, amp, a=case.vehicle.a)
+    return _GEOMETRY_CACHE[key]
 
 
 @dataclass(frozen=True)
@@ -123,6 +159,10 @@ class ModelParameters:
             from railcli.creep.coefficients import coefficients_from_case
 
             f11, f22, f23, f33 = coefficients_from_case(case)
+        lam, delta0, Delta, Gamma = wr.conicity, wr.delta0, wr.Delta, wr.Gamma
+        if wr.linear_from_profiles:
+            g = linear_geometry_from_profiles(case)
+            lam, delta0, Delta, Gamma = g.conicity, g.delta0, g.Delta, g.Gamma
         K_x1, K_x2, a_s = p.K_x1, p.K_x2, p.a_s
         switched = t.switched_dampers and t.type in ("CD", "USD")
         if t.direction == "reverse" and not switched:
@@ -142,7 +182,7 @@ class ModelParameters:
             switched_dampers=t.switched_dampers, direction=t.direction,
             K_sy=v.K_sy, K_sz=v.K_sz, C_sy=v.C_sy, C_sz=v.C_sz, K_spsi=v.K_spsi,
             C_spsi=v.C_spsi, T_spsi=v.T_spsi,
-            r0=wr.r0, lam=wr.conicity, delta0=wr.delta0, Delta=wr.Delta, Gamma=wr.Gamma,
+            r0=wr.r0, lam=lam, delta0=delta0, Delta=Delta, Gamma=Gamma,
             flange_clearance=wr.flange_clearance,
             f11=f11, f22=f22, f23=f23, f33=f33, mu=cr.mu,
             # UW: the independently rotating wheelset is the trailing one in forward running and

@@ -109,6 +109,30 @@ class _Eig:
         return out
 
 
+    def vectors(self, idx: np.ndarray, V: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+        """Eigenvalues (m, N) and unit eigenvectors (m, N, N) at one speed V[i] per point."""
+        parts = tuple(x[idx] for x in self.parts)
+        A = assemble_state(parts, np.asarray(V, dtype=float)[:, None], self.ni)[:, 0]
+        w, v = np.linalg.eig(A)
+        self.calls += 1
+        self.problems += len(idx)
+        return w, v / np.linalg.norm(v, axis=-2, keepdims=True)
+
+
+def _follow(w: np.ndarray, v: np.ndarray, lam: np.ndarray, vec: np.ndarray) -> tuple[
+    np.ndarray, np.ndarray
+]:
+    """Per point, the root of (w, v) continuing (lam, vec): eigenvector similarity (MAC) plus
+    relative eigenvalue distance, conjugates folded onto Im ≥ 0."""
+    wf = np.where(w.imag < 0, np.conj(w), w)
+    vf = np.where((w.imag < 0)[:, None, :], np.conj(v), v)
+    mac = np.abs(np.einsum("mi,mij->mj", np.conj(vec), vf)) ** 2
+    dist = np.abs(wf - lam[:, None]) / (np.abs(wf) + np.abs(lam)[:, None] + 1e-9)
+    j = np.argmin((1.0 - mac) + dist, axis=1)
+    r = np.arange(len(w))
+    return wf[r, j], vf[r, :, j]
+
+
 def _nearest(ev: np.ndarray, target: np.ndarray) -> np.ndarray:
     """Per row, the eigenvalue in ev (n, N) nearest target (n,), taking Im ≥ 0 branches."""
     e = np.where(ev.imag < 0, np.conj(ev), ev)
@@ -193,40 +217,55 @@ def _modal_speed(
     eig: _Eig, grid: np.ndarray, ev: np.ndarray, vc: np.ndarray, lam_c: np.ndarray,
     k_hi: np.ndarray, has: np.ndarray, finite: np.ndarray, target: float, tol: float,
 ) -> np.ndarray:
-    """Speed at which the hunting mode's damping ratio is ``target`` (continuation downwards)."""
+    """Speed at which the hunting mode's damping ratio is ``target``.
+
+    The mode is followed down the grid from the critical speed (or from the least-damped
+    oscillatory root at the top speed when there is none) by eigenvector similarity; the first
+    grid speed where its damping ratio reaches ``target`` brackets the answer, which is refined
+    with the eigenvalue nearest the interpolated one.  NaN when it stays below the target.
+    """
     n, s, _ = ev.shape
-    # starting point: the critical eigenvalue, or the least-damped oscillatory root at the top
     start_k = np.where(has, k_hi - 1, s - 1)
-    lam = lam_c.copy()
-    v_prev = np.where(has, vc, grid[-1])
-    top = ~has & finite
-    if top.any():
-        e = ev[top, -1]
-        z = np.where(e.imag > 1e-9, damping_ratio(e), np.inf)
-        j = np.argmin(z, axis=1)
-        lam[top] = e[np.arange(len(e)), j]
-        # the top root itself may already be above the target: then there is no modal speed
-    zeta_prev = damping_ratio(lam)
+    v_start = np.where(has, vc, grid[-1])
+    rows0 = np.where(finite & (has | np.any(np.abs(ev.imag) > 1e-9, axis=(1, 2))))[0]
     result = np.full(n, np.nan)
-    active = finite & (zeta_prev < target)
+    if not len(rows0):
+        return result
+    w, v = eig.vectors(rows0, v_start[rows0])
+    lam = np.full(n, np.nan + 0j)
+    vec = np.zeros((n, w.shape[1]), dtype=complex)
+    crit = has[rows0]
+    # at the critical speed: the root nearest the critical eigenvalue
+    jc = np.argmin(np.abs(np.where(w.imag < 0, np.conj(w), w) - lam_c[rows0][:, None]), axis=1)
+    # no critical speed: the least-damped oscillatory root at the top speed
+    zt = np.where(np.abs(w.imag) > 1e-9, damping_ratio(w), np.inf)
+    jt = np.argmin(zt, axis=1)
+    j = np.where(crit, jc, jt)
+    r = np.arange(len(rows0))
+    lam[rows0] = w[r, j]
+    vec[rows0] = v[r, :, j]
+    flip = lam.imag < 0
+    lam[flip], vec[flip] = np.conj(lam[flip]), np.conj(vec[flip])
+    active = np.zeros(n, dtype=bool)
+    active[rows0] = damping_ratio(lam[rows0]) < target
     lo = np.full(n, np.nan)  # speed with zeta >= target (below)
-    hi = v_prev.copy()  # speed with zeta < target
+    hi = v_start.copy()  # speed with zeta < target
     lam_lo = np.full(n, np.nan + 0j)
     lam_hi = lam.copy()
     found = np.zeros(n, dtype=bool)
     for k in range(s - 1, -1, -1):
-        sel = active & ~found & (k <= start_k)
-        if not sel.any():
+        rows = np.where(active & ~found & (k <= start_k))[0]
+        if not len(rows):
             continue
-        e = _nearest(ev[sel, k], lam[sel])
+        w, v = eig.vectors(rows, np.full(len(rows), grid[k]))
+        e, ve = _follow(w, v, lam[rows], vec[rows])
         z = damping_ratio(e)
-        rows = np.where(sel)[0]
         hit = z >= target
         lo[rows[hit]] = grid[k]
         lam_lo[rows[hit]] = e[hit]
         found[rows[hit]] = True
         miss = rows[~hit]
-        lam[miss] = e[~hit]
+        lam[miss], vec[miss] = e[~hit], ve[~hit]
         hi[miss] = grid[k]
         lam_hi[miss] = e[~hit]
     idx = np.where(found)[0]

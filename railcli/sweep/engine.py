@@ -52,6 +52,8 @@ class Task:
     analyses: dict[str, str]
     points: list[tuple[int, dict[str, Any]]]
     batch: bool
+    #: the points' validated cases, when the task runs in this process (not pickled)
+    cases: list[Case] | None = None
 
 
 def resolve_spec(name: str, target: str) -> AnalysisSpec:
@@ -86,7 +88,7 @@ def _failure(exc: BaseException) -> tuple[str, str]:
 def run_task(task: Task) -> list[dict[str, Any]]:
     """Evaluate one block; one record per point (never raises for a failing point)."""
     n = len(task.points)
-    cases = [apply_point(task.base, p) for _, p in task.points]  # validated by the caller
+    cases = task.cases or [apply_point(task.base, p) for _, p in task.points]  # validated
     status = [OK] * n
     message: list[list[str]] = [[] for _ in range(n)]
     scalars: list[dict[str, Scalar]] = [{} for _ in range(n)]
@@ -248,11 +250,13 @@ def execute(
     block_size: int | None = None,
     on_records: Callable[[list[dict[str, Any]]], None] | None = None,
     skip: Sequence[int] = (),
+    cases: Sequence[Case] | None = None,
 ) -> list[dict[str, Any] | None]:
     """Evaluate ``points`` (already validated) of ``base``; records indexed like ``points``.
 
     Indices in ``skip`` (and those finished in ``checkpoint``) are not run; their slot holds the
     checkpoint record, or None.  Records of a task lost to a worker failure get status 'lost'.
+    ``cases`` (the points' validated cases) spares an in-process executor rebuilding them.
     """
     executor = executor or SerialExecutor()
     targets = _targets(base.case.analysis)
@@ -264,6 +268,9 @@ def execute(
     skipped = set(skip)
     todo = [(i, p) for i, p in enumerate(points) if records[i] is None and i not in skipped]
     tasks = plan_tasks(base, todo, targets, executor.workers, block_size)
+    if cases is not None and executor.kind == "serial":
+        for t in tasks:
+            t.cases = [cases[i] for i, _ in t.points]
     for k, recs, exc in executor.run(run_task, tasks):
         if exc is not None:
             if isinstance(exc, KeyboardInterrupt):  # pragma: no cover
@@ -319,10 +326,12 @@ def evaluate(
             raise CaseError(point_faults(file, -1, {"case.analysis": list(analyses)}, exc)) from None
     invalid: dict[int, str] = {}
     faults: list[Fault] = []
+    valid: list[Any] = []
     for i, p in enumerate(points):
         try:
-            apply_point(case, p)
+            valid.append(apply_point(case, p))
         except ValidationError as exc:
+            valid.append(None)
             fs = point_faults(file, i, p, exc)
             if on_invalid == "raise":
                 faults.extend(fs)
@@ -333,7 +342,8 @@ def evaluate(
     own = executor is None
     ex = executor or make_executor("local", jobs)
     try:
-        records = execute(case, points, ex, block_size=block_size, skip=list(invalid))
+        records = execute(case, points, ex, block_size=block_size, skip=list(invalid),
+                          cases=valid)
     finally:
         if own:
             ex.close()

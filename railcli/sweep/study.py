@@ -36,6 +36,8 @@ class SweepPlan:
     grid: Grid
     overrides: list[str]
     sweep_id: str
+    #: the validated case of every point
+    cases: list[Case] = field(default_factory=list, repr=False)
 
     @property
     def case(self) -> Case:
@@ -61,9 +63,9 @@ def plan_sweep(
     """Load the case with ``overrides``, build the grid and validate every point (CaseError)."""
     loaded = load_case(case_path, list(overrides))
     g = grid_for(loaded.case, list(grid), mode)
-    validate_points(loaded.case, g.points, str(case_path))
+    cases = validate_points(loaded.case, g.points, str(case_path))
     return SweepPlan(loaded, g, list(overrides),
-                     sweep_sha256(loaded.case, g, loaded.case.case.analysis))
+                     sweep_sha256(loaded.case, g, loaded.case.case.analysis), cases)
 
 
 def sweep_rows(grid: Grid, records: Sequence[dict[str, Any] | None]) -> tuple[list[dict], list[str]]:
@@ -119,6 +121,7 @@ def run_sweep(
             records = execute(
                 case, plan.grid.points, ex, checkpoint=ckpt, block_size=block_size,
                 on_records=(lambda recs: advance(len(recs))) if advance else None,
+                cases=plan.cases or None,
             )
         finally:
             ckpt.close()
