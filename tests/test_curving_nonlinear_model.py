@@ -136,3 +136,17 @@ def test_no_equilibrium_raises_solver_error():
         _solve("designs/c_80_half.toml", np.linspace(0.5, 15, 30),
                "analysis.nonlinear_curving.flange_angle_deg=5", "creep.mu=0.02",
                "track.cant_deficiency=0.15")
+
+
+def test_mirror_with_profile_tables():
+    """AAR 1:20 on UIC60 (symmetric wheelset and track): left- and right-hand curves mirror."""
+    D = [3.0, 12.0]
+    rel = "curving_nl/usd_80_full.toml"
+    _, mr, sr = _solve(rel, D)
+    _, ml, sl = _solve(rel, D, "track.hand=left")
+    cr, _ = curving_table(mr, sr)
+    cl, _ = curving_table(ml, sl)
+    assert mr.geom.describe()["geometry"] == "profile_table"
+    for k in ("y_lead_mm", "aoa_lead_mrad", "aoa_trail_mrad", "lateral_force_lead_high_N",
+              "wear_index_truck_Nm_m"):
+        np.testing.assert_allclose(cl[k], cr[k], rtol=1e-4, atol=1e-6, err_msg=k)

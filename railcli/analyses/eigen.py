@@ -62,7 +62,8 @@ def _criteria(case: Case, cr: CriticalSpeeds, i: int = 0) -> tuple[dict[str, Sca
     if not np.isfinite(vm):
         warnings.append(
             f"no {o.modal_damping_target:.0%} modal speed in {o.speed_min:g}-{o.speed_max:g} m/s "
-            "(the hunting mode's damping ratio does not reach it in range)"
+            "(the hunting mode's damping ratio does not reach it in range, or the mode merges "
+            "with others at low speed before it does)"
         )
     scal: dict[str, Scalar] = {
         "critical_speed_m_s": round(vc, 4) if np.isfinite(vc) else None,

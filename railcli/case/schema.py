@@ -8,9 +8,8 @@ rail inclination that may be written as ``"1:40"``, both converted here, once.
 from __future__ import annotations
 
 import math
-from typing import Annotated, Any, Literal
-
 from pathlib import Path
+from typing import Annotated, Any, Literal
 
 from pydantic import BeforeValidator, Field, PrivateAttr, field_validator, model_validator
 

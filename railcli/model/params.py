@@ -15,8 +15,6 @@ from typing import TYPE_CHECKING, Any
 
 import numpy as np
 
-import numpy as np
-
 from railcli.contact.geometry import resolve_profile_path
 from railcli.model.suspension import resolve_primary
 

@@ -32,6 +32,8 @@ from railcli.stability.modes import damping_ratio
 
 Model = Literal["truck", "car"]
 
+#: eigenvector similarity below which the followed hunting mode counts as lost
+_MAC_LOST = 0.5
 #: state-matrix bytes per eigenvalue call chunk
 _CHUNK_BYTES = 4e6
 
@@ -120,17 +122,17 @@ class _Eig:
 
 
 def _follow(w: np.ndarray, v: np.ndarray, lam: np.ndarray, vec: np.ndarray) -> tuple[
-    np.ndarray, np.ndarray
+    np.ndarray, np.ndarray, np.ndarray
 ]:
     """Per point, the root of (w, v) continuing (lam, vec): eigenvector similarity (MAC) plus
-    relative eigenvalue distance, conjugates folded onto Im ≥ 0."""
+    relative eigenvalue distance, conjugates folded onto Im ≥ 0.  Returns (λ, vector, MAC)."""
     wf = np.where(w.imag < 0, np.conj(w), w)
     vf = np.where((w.imag < 0)[:, None, :], np.conj(v), v)
     mac = np.abs(np.einsum("mi,mij->mj", np.conj(vec), vf)) ** 2
     dist = np.abs(wf - lam[:, None]) / (np.abs(wf) + np.abs(lam)[:, None] + 1e-9)
     j = np.argmin((1.0 - mac) + dist, axis=1)
     r = np.arange(len(w))
-    return wf[r, j], vf[r, :, j]
+    return wf[r, j], vf[r, :, j], mac[r, j]
 
 
 def _nearest(ev: np.ndarray, target: np.ndarray) -> np.ndarray:
@@ -222,7 +224,9 @@ def _modal_speed(
     The mode is followed down the grid from the critical speed (or from the least-damped
     oscillatory root at the top speed when there is none) by eigenvector similarity; the first
     grid speed where its damping ratio reaches ``target`` brackets the answer, which is refined
-    with the eigenvalue nearest the interpolated one.  NaN when it stays below the target.
+    with the eigenvalue nearest the interpolated one.  NaN when it stays below the target, or
+    when the mode is lost (no root with eigenvector similarity ≥ 0.5 at the next grid speed)
+    before reaching it.
     """
     n, s, _ = ev.shape
     start_k = np.where(has, k_hi - 1, s - 1)
@@ -258,7 +262,12 @@ def _modal_speed(
         if not len(rows):
             continue
         w, v = eig.vectors(rows, np.full(len(rows), grid[k]))
-        e, ve = _follow(w, v, lam[rows], vec[rows])
+        e, ve, mac = _follow(w, v, lam[rows], vec[rows])
+        # the mode is lost where no root resembles it (it merges with others at low speed):
+        # stop there rather than jump to another mode
+        lost = mac < _MAC_LOST
+        active[rows[lost]] = False
+        rows, e, ve = rows[~lost], e[~lost], ve[~lost]
         z = damping_ratio(e)
         hit = z >= target
         lo[rows[hit]] = grid[k]

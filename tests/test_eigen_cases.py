@@ -1,0 +1,40 @@
+"""Thesis design points (Tables 4.1, 5.1): the [expect] values of cases/eigen/ still hold."""
+
+from __future__ import annotations
+
+from pathlib import Path
+
+import pytest
+
+from railcli.analyses.eigen import run_batch
+from railcli.case.loader import load_case
+
+EIGEN = Path(__file__).resolve().parents[1] / "cases" / "eigen"
+FILES = sorted(p for p in EIGEN.glob("table*.toml"))
+
+
+def test_there_are_thesis_cases() -> None:
+    assert len([p for p in FILES if p.name.startswith("table41_")]) == 12
+    assert len([p for p in FILES if p.name.startswith("table51_")]) == 16
+
+
+@pytest.fixture(scope="module")
+def results() -> dict[str, tuple]:
+    cases = [load_case(p).case for p in FILES]
+    out = run_batch(cases)
+    return {p.name: (c, r) for p, c, r in zip(FILES, cases, out, strict=True)}
+
+
+@pytest.mark.parametrize("name", [p.name for p in FILES])
+def test_expectations_hold(results: dict[str, tuple], name: str) -> None:
+    case, res = results[name]
+    assert case.expect, f"{name} has no [expect]"
+    for key, exp in case.expect.items():
+        assert exp.thesis is not None and exp.source.startswith("railcli")
+        assert exp.holds(res[key]), f"{name}: {key} = {res[key]}, expected {exp.value}"
+
+
+def test_every_design_point_hunts_in_range(results: dict[str, tuple]) -> None:
+    for name, (_, res) in results.items():
+        assert res["critical_speed_m_s"] is not None, name
+        assert "hunting" in res["critical_mode"], (name, res["critical_mode"])
