@@ -64,7 +64,7 @@ def _sha(p: Path) -> str:
 
 
 def test_run_writes_tables_plots_and_provenance(repo: Path, tmp_path: Path) -> None:
-    case = repo / "cases/usd_80.toml"
+    case = repo / "tests/data/usd_eigen.toml"
     res = runner.invoke(app, ["run", str(case), "--out", str(tmp_path), "--set", "truck.K_b=8e5"])
     assert res.exit_code == 0, res.output
     d = tmp_path / "usd_80"
@@ -92,7 +92,7 @@ def test_run_writes_tables_plots_and_provenance(repo: Path, tmp_path: Path) -> N
 
 
 def test_failed_run_leaves_previous_results(repo: Path, tmp_path: Path) -> None:
-    case = str(repo / "cases/usd_80.toml")
+    case = str(repo / "tests/data/usd_eigen.toml")
     assert runner.invoke(app, ["run", case, "--out", str(tmp_path)]).exit_code == 0
     before = (tmp_path / "usd_80" / "run.json").read_text()
     for mode, code in (("plot", 1), ("solver", 1)):
@@ -106,7 +106,7 @@ def test_failed_run_leaves_previous_results(repo: Path, tmp_path: Path) -> None:
 
 
 def test_resolved_case_reruns_identically(repo: Path, tmp_path: Path) -> None:
-    runner.invoke(app, ["run", str(repo / "cases/usd_80.toml"), "--out", str(tmp_path / "a")])
+    runner.invoke(app, ["run", str(repo / "tests/data/usd_eigen.toml"), "--out", str(tmp_path / "a")])
     resolved = tmp_path / "a" / "usd_80" / "case.resolved.toml"
     res = runner.invoke(app, ["run", str(resolved), "--out", str(tmp_path / "b")])
     assert res.exit_code == 0, res.output
@@ -117,8 +117,8 @@ def test_resolved_case_reruns_identically(repo: Path, tmp_path: Path) -> None:
 
 
 def test_check_passes_and_fails(repo: Path, tmp_path: Path) -> None:
-    base = (repo / "cases/usd_80.toml").read_text().replace('extends = "base/', 'extends = "'
-                                                            + str(repo / "cases/base") + '/')
+    base = (repo / "tests/data/usd_eigen.toml").read_text().replace(
+        'extends = "../../cases/base/', 'extends = "' + str(repo / "cases/base") + '/')
     good = tmp_path / "good.toml"
     good.write_text(base + '\n[expect.critical_speed_m_s]\nvalue = 74.3\nabs_tol = 0.01\n'
                     'source = "test"\nthesis = 80.0\n')

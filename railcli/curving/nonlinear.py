@@ -11,6 +11,8 @@ the residual tolerance raises :class:`~railcli.analyses.base.SolverError`.
 displacements and yaw angles, angles of attack, wheel forces (on the rail, thesis sign: positive
 toward the curve centre), L/V against Nadal's limit, creepages and creep forces, the
 Elkins–Allen wear index W = F·ξ (eq 6.2) per wheel and per truck, and flange-contact flags.
+Displacements, yaw angles and angles of attack in the table are positive outward (toward the
+high rail) for either hand of curve; wheels are named ``high`` (outer) and ``low``.
 """
 
 from __future__ import annotations
@@ -94,9 +96,16 @@ def _newton(model: TruckHalfCarModel, Z: np.ndarray, kappa: float, tol: float,
     for it in range(1, max_iter + 1):
         if not np.isfinite(nr):
             return Z, nr, it, False
-        if nr < tol:
-            return Z, nr, it - 1, True
         J = _fd_jacobian(model, Z, kappa, R)
+        if nr < tol:  # converged: one polishing step (quadratic convergence) if it helps
+            try:
+                Zp = Z + np.linalg.solve(J, -R)
+                np_ = float(np.max(np.abs(model.residual_scaled(Zp, kappa))))
+            except np.linalg.LinAlgError:
+                np_ = np.inf
+            if np_ < nr:
+                Z, nr = Zp, np_
+            return Z, nr, it - 1, True
         try:
             dZ = np.linalg.solve(J, -R)
         except np.linalg.LinAlgError:
