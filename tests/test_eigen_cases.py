@@ -38,3 +38,12 @@ def test_every_design_point_hunts_in_range(results: dict[str, tuple]) -> None:
     for name, (_, res) in results.items():
         assert res["critical_speed_m_s"] is not None, name
         assert "hunting" in res["critical_mode"], (name, res["critical_mode"])
+
+
+def test_reverse_running_cases() -> None:
+    names = ["usd_80_forward", "usd_80_reverse", "usd_80_reverse_switched"]
+    cases = [load_case(EIGEN / f"{n}.toml").case for n in names]
+    fwd, rev, sw = run_batch(cases)
+    for c, r in zip(cases, (fwd, rev, sw), strict=True):
+        assert c.expect["critical_speed_m_s"].holds(r["critical_speed_m_s"])
+    assert sw == fwd and rev["critical_speed_m_s"] != fwd["critical_speed_m_s"]

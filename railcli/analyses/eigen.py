@@ -237,6 +237,7 @@ def plot(result: AnalysisResult, case: Case) -> list[Figure]:
     vm = result.scalars.get("modal10_speed_m_s")
     kc = result.scalars.get("critical_mode_index")
     kc = None if kc is None else int(kc) - 1
+    crit_label = result.scalars.get("critical_mode") or ""
     title = f"{case.case.name}: {case.truck.type} truck, {result.scalars.get('model')} model"
     # show oscillatory modes with meaningful damping; overdamped real roots clutter the plots
     show = [j for j in range(ev.shape[1]) if np.nanmax(np.abs(ev[:, j].imag)) > 1e-6]
@@ -248,7 +249,7 @@ def plot(result: AnalysisResult, case: Case) -> list[Figure]:
         if j != kc:
             ax.plot(V, zeta[:, j], color="0.65", lw=0.8)
     if kc is not None:
-        ax.plot(V, zeta[:, kc], color="C3", lw=2.2, label=f"critical mode: {tracks.labels[kc]}")
+        ax.plot(V, zeta[:, kc], color="C3", lw=2.2, label=f"critical mode: {crit_label}")
     ax.axhline(0, color="k", lw=0.8)
     ax.axhline(case.analysis.eigen.modal_damping_target, color="C0", lw=0.8, ls="--",
                label=f"{case.analysis.eigen.modal_damping_target:.0%} damping")
@@ -275,7 +276,7 @@ def plot(result: AnalysisResult, case: Case) -> list[Figure]:
             ax.plot(ev[:, j].real, ev[:, j].imag, color="0.65", lw=0.8)
     if kc is not None:
         sc = ax.scatter(ev[:, kc].real, ev[:, kc].imag, c=V, s=8, cmap="viridis", zorder=3)
-        ax.plot(ev[:, kc].real, ev[:, kc].imag, color="C3", lw=1.2, label=tracks.labels[kc])
+        ax.plot(ev[:, kc].real, ev[:, kc].imag, color="C3", lw=1.2, label=crit_label)
         f2.colorbar(sc, ax=ax, label="speed, m/s")
         ax.legend(loc="upper left", fontsize=8)
     ax.axvline(0, color="k", lw=0.8)
@@ -296,7 +297,7 @@ def plot(result: AnalysisResult, case: Case) -> list[Figure]:
         if j != kc:
             ax.plot(V, freq[:, j], color="0.65", lw=0.8)
     if kc is not None:
-        ax.plot(V, freq[:, kc], color="C3", lw=2.2, label=tracks.labels[kc])
+        ax.plot(V, freq[:, kc], color="C3", lw=2.2, label=crit_label)
         ax.legend(loc="upper left", fontsize=8)
     if vc is not None:
         ax.axvline(vc, color="C3", ls=":", lw=1)
