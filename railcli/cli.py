@@ -26,8 +26,10 @@ app = typer.Typer(
     add_completion=False,
     pretty_exceptions_enable=False,
 )
-out = Console(highlight=False)
-err = Console(stderr=True, highlight=False)
+# Wide tables when the output is not a terminal (CI logs, pipes): rich would wrap at 80 columns.
+_WIDTH = None if sys.stdout.isatty() else 180
+out = Console(highlight=False, width=_WIDTH)
+err = Console(stderr=True, highlight=False, width=None if sys.stderr.isatty() else 180)
 
 _DEBUG = {"on": False}
 

@@ -150,3 +150,18 @@ def test_mirror_with_profile_tables():
     for k in ("y_lead_mm", "aoa_lead_mrad", "aoa_trail_mrad", "lateral_force_lead_high_N",
               "wear_index_truck_Nm_m"):
         np.testing.assert_allclose(cl[k], cr[k], rtol=1e-4, atol=1e-6, err_msg=k)
+
+
+@pytest.mark.parametrize("law", ["shen_hedrick_elkins", "polach", "fastsim"])
+def test_every_creep_law_solves(law):
+    """The other saturation laws of [creep] law give balanced solutions close to the thesis' law
+    (they differ by spin in the lateral force, Polach's shape, FASTSIM's discretization)."""
+    D = [2.0, 12.0]
+    _, mv, sv = _solve("c_80.toml", D)
+    _, ml, sl = _solve("c_80.toml", D, f"creep.law={law}")
+    assert np.all(relative_balance(ml, sl.X, sl.kappa) < 1e-6)
+    cv, _ = curving_table(mv, sv)
+    cl, _ = curving_table(ml, sl)
+    np.testing.assert_allclose(cl["aoa_lead_mrad"], cv["aoa_lead_mrad"], rtol=0.25)
+    np.testing.assert_allclose(cl["lateral_force_lead_high_N"], cv["lateral_force_lead_high_N"],
+                               rtol=0.25)

@@ -60,7 +60,7 @@ def build_model(case: Case, case_dir: Path | None = None) -> tuple[TruckHalfCarM
     geom, files = geometry_from_case(
         case, case_dir, math.radians(opts.flange_angle_deg), opts.two_point_approach
     )
-    creep = CreepSetup.from_case(case)
+    creep = CreepSetup.from_case(case, p)
     hand = 1.0 if case.track.hand == "right" else -1.0
     model = TruckHalfCarModel(
         p, geom, creep, cant_deficiency=case.track.cant_deficiency, hand=hand

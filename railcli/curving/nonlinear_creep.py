@@ -2,8 +2,8 @@
 
 Forces come from :func:`railcli.creep.laws.creep_forces` (thesis eq 2.4 signs: linear
 Fx = −f11 ξx, Fy = −f22 ξy − f23 φ, Mz = f23 ξy − f33 φ).  The coefficients follow the normal
-load of each contact: eqs 2.19-2.22 for given coefficients, Hertz + Kalker at that load for
-``[creep] from = "hertz"`` (:func:`railcli.creep.coefficients.coefficients_from_case`).
+load of each contact (eqs 2.19-2.22), from the case's given values or from Hertz + Kalker at the
+static load (``[creep] from = "hertz"``, :func:`railcli.creep.coefficients.coefficients_from_case`).
 """
 
 from __future__ import annotations
@@ -17,35 +17,50 @@ from railcli.creep.laws import creep_forces
 
 if TYPE_CHECKING:  # pragma: no cover
     from railcli.case.schema import Case
+    from railcli.model.params import ModelParameters
 
 
 @dataclass(frozen=True)
 class CreepSetup:
-    """Law, friction and the case the load-dependent coefficients come from."""
+    """Law, friction, and the coefficients and ellipse at the static wheel load N_w.
+
+    For a contact of fixed geometry the Hertz semi-axes grow as N^(1/3) at a constant ratio,
+    so the Kalker coefficients follow eqs 2.19-2.22 exactly: both ``from = "given"`` and
+    ``from = "hertz"`` (Hertz at r0 and the case's transverse radii) are evaluated once at N_w
+    and scaled per contact.
+    """
 
     law: str
     mu: float
-    case: Case
+    N_w: float
+    f0: tuple[float, float, float, float]
+    ab0: tuple[float, float]
     polach: Any = None
     fastsim: Any = None
 
     @classmethod
-    def from_case(cls, case: Case) -> CreepSetup:
-        cr = case.creep
-        return cls(law=cr.law, mu=cr.mu, case=case, polach=cr.polach, fastsim=cr.fastsim)
-
-    def coefficients(self, N: np.ndarray) -> tuple[np.ndarray, ...]:
-        """(f11, f22, f23, f33) at the loads N (eqs 2.19-2.22 or Hertz/Kalker)."""
-        from railcli.creep.coefficients import coefficients_from_case
-
-        f = coefficients_from_case(self.case, np.maximum(N, 0.0))
-        return tuple(np.asarray(v, float) for v in f)
-
-    def ellipse(self, N: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+    def from_case(cls, case: Case, p: ModelParameters) -> CreepSetup:
+        """Coefficients and μ from the model parameters (``ModelParameters.from_case``), the
+        ellipse from :func:`railcli.creep.coefficients.ellipse_from_case`."""
         from railcli.creep.coefficients import ellipse_from_case
 
-        a, b = ellipse_from_case(self.case, np.maximum(N, 0.0))
-        return np.asarray(a, float), np.asarray(b, float)
+        cr = case.creep
+        a, b = ellipse_from_case(case, p.N_w)
+        return cls(law=cr.law, mu=p.mu, N_w=p.N_w, f0=(p.f11, p.f22, p.f23, p.f33),
+                   ab0=(float(a), float(b)), polach=cr.polach, fastsim=cr.fastsim)
+
+    def coefficients(self, N: np.ndarray) -> tuple[np.ndarray, ...]:
+        """(f11, f22, f23, f33) at the loads N: eqs 2.19-2.22."""
+        q = np.maximum(N, 0.0) / self.N_w
+        q13 = np.cbrt(q)
+        q23 = q13 * q13
+        f11, f22, f23, f33 = self.f0
+        return f11 * q23, f22 * q23, f23 * q, f33 * q23 * q23
+
+    def ellipse(self, N: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+        """Contact semi-axes (m) at the loads N, ∝ N^(1/3)."""
+        q13 = np.cbrt(np.maximum(N, 0.0) / self.N_w)
+        return self.ab0[0] * q13, self.ab0[1] * q13
 
 
 def contact_forces(
@@ -53,7 +68,10 @@ def contact_forces(
     f11_factor: np.ndarray | float = 1.0,
 ) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
     """(Fx, Fy, Mz) in the contact frame for arrays of contacts (broadcast together)."""
-    Np = np.maximum(N, 0.0)
+    loaded = np.asarray(N) > 0.0
+    # unloaded contacts (a slot without load, a lifted wheel) carry nothing; evaluate them at a
+    # nominal load so that Hertz/FASTSIM see a real ellipse, then zero them
+    Np = np.where(loaded, N, cs.N_w)
     f11, f22, f23, f33 = cs.coefficients(Np)
     f11 = f11 * f11_factor
     kw: dict[str, Any] = {}
@@ -63,4 +81,4 @@ def contact_forces(
     res = creep_forces(
         cs.law, xi_x, xi_y, spin, N=Np, mu=cs.mu, f11=f11, f22=f22, f23=f23, f33=f33, **kw
     )
-    return res.Fx, res.Fy, res.Mz
+    return tuple(np.where(loaded, v, 0.0) for v in (res.Fx, res.Fy, res.Mz))  # type: ignore[return-value]

@@ -151,7 +151,7 @@ class TruckHalfCarModel:
         pz = s * cs.lat * sphi - cs.r * cphi
         px = -py * pr
         # moment = p × F + Mz n
-        mx = py * fz - pz * fy + Mz * 0.0
+        mx = py * fz - pz * fy  # n has no x component: Mz adds nothing here
         my = pz * fx - px * fz + Mz * (-s * sg)
         mz = px * fy - py * fx + Mz * cg
         return ContactDetail(
