@@ -29,7 +29,8 @@ def test_inheritance_child_wins_and_tables_merge(repo: Path) -> None:
     assert c.truck.type == "USD" and c.truck.K_b == 7.43e5  # child
     assert c.vehicle.M_c == 41738.0  # inherited
     assert c.case.name == "usd_80"
-    assert [p.name for p in lc.sources] == ["appendix_e.toml", "usd_80.toml"]
+    assert [p.name for p in lc.sources] == ["appendix_e.toml", "usd_80_half.toml", "usd_80.toml"]
+    assert c.case.description.startswith("USD truck, 80 m/s")  # identity is never inherited
 
 
 def test_set_override_is_validated(repo: Path) -> None:
@@ -107,3 +108,23 @@ def test_validate_data_reports_every_fault() -> None:
         validate_data({"case": {"name": "x"}}, "mem.toml")
     paths = {f.path for f in exc.value.faults}
     assert {"case.analysis", "vehicle", "truck", "wheel_rail", "creep"} <= paths
+
+
+def test_profile_paths_are_relative_to_the_file_that_names_them(repo: Path, tmp_path: Path) -> None:
+    (tmp_path / "prof").mkdir()
+    (tmp_path / "sub").mkdir()
+    wheel = tmp_path / "prof" / "w.prw"
+    rail = tmp_path / "prof" / "r.prr"
+    wheel.write_text("x")
+    rail.write_text("x")
+    base = tmp_path / "base.toml"
+    base.write_text(
+        f'[case]\nname = "b"\nanalysis = "eigen"\nextends = "{repo}/cases/base/appendix_e.toml"\n'
+        '[wheel_rail]\nwheel_profile = "prof/w.prw"\nrail_profile = "prof/r.prr"\n'
+    )
+    child = tmp_path / "sub" / "child.toml"
+    child.write_text('[case]\nname = "c"\nanalysis = "eigen"\nextends = "../base.toml"\n')
+    c = load_case(child).case
+    assert c.wheel_rail.wheel_profile == "../prof/w.prw"
+    assert (c.source_dir / c.wheel_rail.wheel_profile).resolve() == wheel.resolve()
+    assert (c.source_dir / c.wheel_rail.rail_profile).resolve() == rail.resolve()

@@ -10,18 +10,12 @@ Signs: y positive toward the left rail, Δr = r_l − r_r, contact angles to the
 
 from __future__ import annotations
 
-from pathlib import Path
-
 import numpy as np
 
 from railcli.analyses.base import AnalysisResult, AnalysisSpec, Figure, RunContext, Table
 from railcli.case.schema import Case
 from railcli.contact.conicity import equivalent_conicity, flange_clearance, linearize
 from railcli.contact.geometry import ContactTable, contact_table_from_case
-
-
-def _case_dir(ctx: RunContext) -> Path:
-    return ctx.case_path.parent if ctx.case_path is not None else Path.cwd()
 
 
 def _table_columns(t: ContactTable) -> dict[str, np.ndarray]:
@@ -54,7 +48,7 @@ def _table_columns(t: ContactTable) -> dict[str, np.ndarray]:
 
 def run(case: Case, ctx: RunContext) -> AnalysisResult:
     opt = case.analysis.contact_geometry
-    table, paths = contact_table_from_case(case, _case_dir(ctx))
+    table, paths = contact_table_from_case(case, case.source_dir)
     n_a = int(round(opt.conicity_amplitudes_max / opt.conicity_amplitude_step))
     amps = np.arange(1, n_a + 1) * opt.conicity_amplitude_step
     tg = equivalent_conicity(table, amps, "harmonic")

@@ -133,7 +133,11 @@ def run_batch(cases: Sequence[Case]) -> list[dict[str, Scalar]]:
     for i, c in enumerate(cases):
         p = ModelParameters.from_case(c)
         params.append(p)
-        key_p = p.replace(K_b=0.0, K_s=0.0, a_s=0.0, K_x1=0.0, K_x2=0.0, K_py=None, k_s=0.0)
+        # a framed truck's direct inter-axle k_s is an input (kept in the key); for R / UW it
+        # follows from K_s
+        framed = p.truck_type in ("C", "CD", "US", "USD")
+        key_p = p.replace(K_b=0.0, K_s=0.0, a_s=0.0, K_x1=0.0, K_x2=0.0, K_py=None,
+                          k_s=p.k_s if framed else 0.0)
         key = (key_p, c.analysis.linear_curving.model_dump_json(), c.creep.law,
                c.track.cant_deficiency, c.track.hand)
         groups.setdefault(key, []).append(i)

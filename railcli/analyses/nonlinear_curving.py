@@ -101,7 +101,7 @@ def _label(case: Case) -> str:
 
 def run(case: Case, ctx: RunContext) -> AnalysisResult:
     opts = case.analysis.nonlinear_curving
-    case_dir = ctx.case_path.parent if ctx.case_path is not None else None
+    case_dir = case.source_dir
     D = _grid(case)
     ctx.log(f"nonlinear curving: {len(D)} curvatures {D[0]:g}°..{D[-1]:g}°")
     res = solve_case(case, case_dir, D)

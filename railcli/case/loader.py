@@ -8,6 +8,7 @@ from __future__ import annotations
 
 import copy
 import difflib
+import os
 import re
 import tomllib
 from dataclasses import dataclass
@@ -87,12 +88,16 @@ def deep_merge(base: dict[str, Any], child: dict[str, Any]) -> dict[str, Any]:
 
 
 def resolve_extends(path: Path, _chain: tuple[Path, ...] = ()) -> tuple[dict[str, Any], list[Path]]:
-    """The raw tables of ``path`` merged over its ``extends`` chain, and the files read."""
+    """The raw tables of ``path`` merged over its ``extends`` chain, and the files read.
+
+    File paths (profiles) are anchored to the file that names them, so a base file may name
+    profiles relative to itself.
+    """
     path = path.resolve()
     if path in _chain:
         cycle = " -> ".join(str(p) for p in (*_chain, path))
         raise CaseError([Fault(str(path), "case.extends", f"inheritance cycle: {cycle}")])
-    data = read_toml(path)
+    data = _anchor_paths(read_toml(path), path.parent)
     meta = data.get("case", {})
     parent = meta.get("extends") if isinstance(meta, dict) else None
     if parent is None:
@@ -112,6 +117,38 @@ def resolve_extends(path: Path, _chain: tuple[Path, ...] = ()) -> tuple[dict[str
             base["case"].pop(key, None)
     merged = deep_merge(base, data)
     return merged, [*files, path]
+
+
+#: case keys holding file paths, resolved against the directory of the file that sets them
+PATH_KEYS = {
+    "wheel_rail": ("wheel_profile", "wheel_profile_right", "rail_profile", "rail_profile_right"),
+}
+
+
+def _anchor_paths(data: dict[str, Any], directory: Path) -> dict[str, Any]:
+    """Make relative file paths absolute against ``directory`` (the file that names them)."""
+    for table, keys in PATH_KEYS.items():
+        sect = data.get(table)
+        if not isinstance(sect, dict):
+            continue
+        for key in keys:
+            val = sect.get(key)
+            if isinstance(val, str) and not Path(val).is_absolute():
+                sect[key] = str((directory / val).resolve())
+    return data
+
+
+def _relative_paths(data: dict[str, Any], directory: Path) -> dict[str, Any]:
+    """Express anchored paths relative to ``directory`` (the case being run) for portability."""
+    for table, keys in PATH_KEYS.items():
+        sect = data.get(table)
+        if not isinstance(sect, dict):
+            continue
+        for key in keys:
+            val = sect.get(key)
+            if isinstance(val, str) and Path(val).is_absolute():
+                sect[key] = os.path.relpath(val, directory)
+    return data
 
 
 _BARE = re.compile(r"^[A-Za-z_][A-Za-z0-9_.-]*$")
@@ -231,6 +268,7 @@ def load_case(path: str | Path, overrides: list[str] | tuple[str, ...] = ()) -> 
     """Load, merge, override and validate a case file."""
     p = Path(path)
     data, files = resolve_extends(p)
+    data = _relative_paths(data, p.resolve().parent)
     data = apply_overrides(data, overrides)
     case = validate_data(data, str(p), p.resolve().parent)
     _check_files(case, p)

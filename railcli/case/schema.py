@@ -150,7 +150,9 @@ class Truck(Section):
     K_x2: Pos | None = _f(None, "trailing-axle longitudinal stiffness per axlebox, N/m; K_x2")
     K_py: Pos | None = _f(None, "primary lateral stiffness per axlebox, N/m; K_py")
     k_b: NonNeg | None = _f(None, "inter-axle bending stiffness (R), N·m/rad; k_b")
-    k_s: NonNeg | None = _f(None, "inter-axle shear stiffness (R), N/m; k_s")
+    k_s: NonNeg | None = _f(
+        None, "inter-axle shear stiffness (R, UW; or a direct shear added to a framed C, CD, US, "
+        "USD truck, then included in K_s), N/m; k_s")
     C_ppsi: NonNeg | None = _f(None, "primary yaw damper coefficient (CD, USD), N·m·s/rad; C_pψ")
     K_dpsi: Pos | None = _f(None, "yaw damper series stiffness (CD, USD), N·m/rad; K_dψ")
     direction: Literal["forward", "reverse"] = _f(

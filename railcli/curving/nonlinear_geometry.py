@@ -211,7 +211,7 @@ def geometry_from_case(
     if wr.wheel_profile and wr.rail_profile:
         from railcli.contact.geometry import contact_table_from_case
 
-        table, files = contact_table_from_case(case, case_dir or Path.cwd())
+        table, files = contact_table_from_case(case, case_dir or case.source_dir)
         return table_geometry(table, approach), list(files)
     geom = ConeFlangeGeometry(
         r0=wr.r0, lam=wr.conicity, delta0=wr.delta0, Delta=wr.Delta, Gamma=wr.Gamma, a=v.a,

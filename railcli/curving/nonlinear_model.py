@@ -175,11 +175,13 @@ class TruckHalfCarModel:
         dy = yw - yt[..., None] - self.x * pt[..., None]
         Fpy = -2.0 * p.K_py * dy
         Mpz = -2.0 * self.K_x * p.d_p**2 * (psi - pt[..., None])
-        # inter-axle (R truck): shear e_s = y1 − y2 − b(ψ1 + ψ2), bending e_b = ψ1 − ψ2
-        es = yw[..., 0] - yw[..., 1] - p.b * (psi[..., 0] + psi[..., 1])
+        # inter-axle (R, UW; direct shear of a framed truck at its shear centre a_s, eq 3.12):
+        # shear e_s = y1 − y2 − (b − a_s)ψ1 − (b + a_s)ψ2, bending e_b = ψ1 − ψ2 (a_s = 0: R)
+        b1, b2 = p.b - p.a_s, p.b + p.a_s
+        es = yw[..., 0] - yw[..., 1] - b1 * psi[..., 0] - b2 * psi[..., 1]
         eb = psi[..., 0] - psi[..., 1]
         Fiy = np.stack([-p.k_s * es, p.k_s * es], -1)
-        Miz = np.stack([p.k_s * p.b * es - p.k_b * eb, p.k_s * p.b * es + p.k_b * eb], -1)
+        Miz = np.stack([p.k_s * b1 * es - p.k_b * eb, p.k_s * b2 * es + p.k_b * eb], -1)
         # wheelset balances: sums over sides and slots
         fx, fy, fz = (np.sum(v, axis=(-1, -2)) for v in c.force)
         mx, my, mz = (np.sum(v, axis=(-1, -2)) for v in c.moment)

@@ -15,7 +15,9 @@ so they are symmetric by construction; this also fixes the sign slips of the pri
   K_x2 on trailing axles (USD, eqs 3.6-3.8); roll 2 K_pz d_p² (2 C_pz d_p²) on the frame (C-66;
   the thesis neglects wheelset roll in the suspension);
 * R, UW trucks: inter-axle bending k_b and shear k_s between the two wheelsets of a truck
-  (eqs 3.1-3.2, with the strain energy of eq 3.12 at a_s = 0);
+  (eqs 3.1-3.2, with the strain energy of eq 3.12 at a_s = 0); a framed truck (C, CD, US, USD)
+  may add a direct shear k_s, placed at the shear centre a_s (eq 3.12; see
+  :func:`railcli.model.truck2.inter_axle_shear`) so that K_s = frame + k_s exactly;
 * CD, USD: per wheelset a yaw damper C_pψ (frame side) in series with K_dψ (wheelset side); the
   node between them is a massless first-order coordinate (eqs 3.20-3.22), eliminated exactly in
   :mod:`railcli.model.statespace`;
@@ -85,10 +87,12 @@ def car_system(p: Any) -> LinearSystem:
                 add_spring(K, p.K_dpsi, u({ipsi: 1.0, idm: -1.0}))
                 add_spring(C, p.C_ppsi, u({idm: 1.0, pt: -1.0}))
             _add_wheelset(s, p, iy, ipsi, f11f)
-        # inter-axle connection of R / UW trucks (zero for framed types)
+        # inter-axle connection of R / UW trucks; direct shear of a framed truck (k_b = 0),
+        # measured at the shear centre a_s (a_s = 0 for R, UW)
         w1, w2 = 4 * j, 4 * j + 2
+        a_s = ar(p.a_s)
         add_spring(K, p.k_b, u({w1 + 1: 1.0, w2 + 1: -1.0}))
-        add_spring(K, p.k_s, u({w1: 1.0, w2: -1.0, w1 + 1: -b, w2 + 1: -b}))
+        add_spring(K, p.k_s, u({w1: 1.0, w2: -1.0, w1 + 1: -(b - a_s), w2 + 1: -(b + a_s)}))
         # secondary suspension
         sec = u({yt: 1.0, ft: -h_ts, _YC: -1.0, _PSIC: -X[j], _PHIC: -h_cs})
         add_spring(K, 2.0 * ar(p.K_sy), sec)

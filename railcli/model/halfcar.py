@@ -312,9 +312,12 @@ def halfcar_suspension(p: ModelParameters, K_b=None, K_s=None, a_s=None,
     """8-DOF truck + half car (C-70..C-77 suspension parts, forces of C.39-C.56).
 
     DOFs (y_w1, ψ_w1, y_w2, ψ_w2, y_t, ψ_t, y_c, φ_c).  Framed trucks (C, US, CD, USD): axlebox
-    stiffnesses K_x1, K_x2, K_py from (K_b, K_s, a_s) by eqs 3.7, 3.10.  R and UW: primary yaw
-    springs K_px = K_b/d_p² (eq 3.1) and the rest of K_s as inter-axle k_s (eq 3.15 with a_s = 0),
-    see :func:`frame_lateral_stiffness`.  Design arrays override the parameter set.
+    stiffnesses K_x1, K_x2, K_py from (K_b, K_s − k_s, a_s) by eqs 3.7, 3.10, where k_s is the
+    parameter set's direct inter-axle shear (0 unless given; it stays the case's value when
+    design arrays vary K_s, which is then the total shear: points with K_s ≤ k_s or beyond eq
+    3.11 are NaN), placed at the shear centre a_s (eq 3.15).  R and UW: primary yaw springs
+    K_px = K_b/d_p² (eq 3.1) and the rest of K_s as inter-axle k_s (eq 3.15 with a_s = 0), see
+    :func:`frame_lateral_stiffness`.  Design arrays override the parameter set.
     """
     notes: list[str] = []
     given = K_b is not None or K_s is not None or a_s is not None
@@ -337,14 +340,15 @@ def halfcar_suspension(p: ModelParameters, K_b=None, K_s=None, a_s=None,
             notes.append(f"frame lateral primary K_py = {float(np.ravel(kpy)[0]):.4g} N/m per "
                          f"axlebox, inter-axle k_s = {float(np.ravel(k_s)[0]):.4g} N/m")
     elif framed:
+        k_s = np.full(K_b.shape, p.k_s)  # direct inter-axle shear: the case's value
+        K_f = K_s - k_s  # the frame's part of the total shear
         with np.errstate(divide="ignore", invalid="ignore"):
             kx1 = b * K_b / (d_p**2 * (b + a_s))
             kx2 = b * K_b / (d_p**2 * (b - a_s))
-            kpy = K_s * K_b / (K_b - K_s * (b**2 - a_s**2))
-        bad = ~(np.abs(a_s) < b) | ~(kpy > 0)
+            kpy = K_f * K_b / (K_b - K_f * (b**2 - a_s**2))
+        bad = ~(np.abs(a_s) < b) | ~(kpy > 0) | ~(K_f > 0)
         kpy = np.where(bad, np.nan, kpy)  # infeasible points (eqs 3.3, 3.11): NaN results
         k_b = np.zeros(K_b.shape)
-        k_s = np.zeros(K_b.shape)
     else:
         kx1 = kx2 = K_b / d_p**2
         kpy, k_s = frame_lateral_stiffness(p, K_b, K_s, chosen_K_py)
@@ -374,8 +378,10 @@ def halfcar_suspension(p: ModelParameters, K_b=None, K_s=None, a_s=None,
         K[..., row, 5] -= kk
         K[..., 5, row] -= kk
         K[..., 5, 5] += kk
-    # inter-axle bending/shear (R): eq 3.15 with a_s = 0
-    K[..., :4, :4] += inter_wheelset_stiffness(k_b, k_s, np.zeros(shape), b)
+    # inter-axle bending/shear: R, UW (a_s = 0) and a framed truck's direct shear at the shear
+    # centre a_s (eq 3.15)
+    a_i = a_s if framed else np.zeros(shape)
+    K[..., :4, :4] += inter_wheelset_stiffness(k_b, k_s, a_i, b)
     # secondary lateral (2 sides): S = -2K_sy (y_t - h_ts φ_t - y_c - h_cs φ_c) on the frame
     sv = np.zeros(n)
     sv[4] += 1.0

@@ -266,10 +266,12 @@ class ParameterBatch:
         K_b, K_s, a_s are the case's (forward-running) values; ``direction = "reverse"`` of the base
         is applied as in :meth:`ModelParameters.from_case`.
 
-        Framed trucks (C, CD, US, USD): K_x1, K_x2 by eqs 3.7(a,b), K_py by eq 3.10 (points
-        beyond the shear limit 3.11 get K_py = nan and come out as nan critical speeds).  R, UW:
-        K_px = (K_b - k_b)/d_p², and the inter-axle k_s takes the shear the frame does not give
-        (all of it when the base has no K_py).
+        Framed trucks (C, CD, US, USD): K_x1, K_x2 by eqs 3.7(a,b), K_py by eq 3.10 from the
+        frame's part K_s − k_s of the (total) shear, with k_s the base's direct inter-axle shear
+        (or a ``k_s`` array among ``others``; 0 for a purely framed truck).  Points beyond the
+        shear limit 3.11 or with K_s ≤ k_s get K_py = nan and come out as nan critical speeds.
+        R, UW: K_px = (K_b - k_b)/d_p², and the inter-axle k_s takes the shear the frame does not
+        give (all of it when the base has no K_py).
         """
         arrs = {k: np.atleast_1d(np.asarray(v, dtype=float)) for k, v in others.items()}
         arrs["K_b"] = np.atleast_1d(np.asarray(K_b, dtype=float))
@@ -288,13 +290,15 @@ class ParameterBatch:
         get = lambda k: arrs.get(k, np.full(n, getattr(base, k) if getattr(base, k) is not None else np.nan))  # noqa: E731
         Kb, Ks, a, b, dp = get("K_b"), get("K_s"), get("a_s"), get("b"), get("d_p")
         if base.truck_type in ("C", "CD", "US", "USD"):
+            ks_i = get("k_s")
+            Kf = Ks - ks_i  # the frame's part of the shear
             with np.errstate(divide="ignore", invalid="ignore"):
-                ok = (np.abs(a) < b) & (Kb - Ks * (b**2 - a**2) > 0)
+                ok = (np.abs(a) < b) & (Kf > 0) & (Kb - Kf * (b**2 - a**2) > 0)
                 arrs["K_x1"] = np.where(ok, b * Kb / (dp**2 * (b + a)), np.nan)
                 arrs["K_x2"] = np.where(ok, b * Kb / (dp**2 * (b - a)), np.nan)
-                arrs["K_py"] = np.where(ok, Ks * Kb / (Kb - Ks * (b**2 - a**2)), np.nan)
+                arrs["K_py"] = np.where(ok, Kf * Kb / (Kb - Kf * (b**2 - a**2)), np.nan)
             arrs["k_b"] = np.zeros(n)
-            arrs["k_s"] = np.zeros(n)
+            arrs["k_s"] = ks_i.copy()
         else:
             kb_i = get("k_b")
             kpx = (Kb - kb_i) / dp**2

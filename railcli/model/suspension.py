@@ -3,6 +3,13 @@
 Physical: per-axlebox longitudinal ``K_px`` (or per axle ``K_x1``, ``K_x2`` for the US truck),
 lateral ``K_py``, inter-axle bending ``k_b`` and shear ``k_s``.  Generalized: bending ``K_b``,
 shear ``K_s`` and the unsymmetric parameter ``a_s`` (thesis §3.2-3.3, Wickens [6]).
+
+A framed truck (C, CD, US, USD) may carry, besides its frame, a direct inter-axle shear
+connection ``k_s`` (the structure eq 3.21 prints for the USD wheelset yaw row: b²K_s, a_s²K_s,
+(bK_s − a_sK_s) y2 couple the wheelsets directly).  Every model places that spring at the shear
+centre a_s of the frame, strain y1 − y2 − (b − a_s)ψ1 − (b + a_s)ψ2, so it adds to the frame's
+generalized shear exactly and (K_b, K_s = frame + k_s, a_s) of eqs 3.12-3.15 stay the exact
+condensed inter-wheelset stiffness.
 """
 
 from __future__ import annotations
@@ -71,6 +78,14 @@ def lateral_from_shear(K_b: float, K_s: float, a_s: float, b: float) -> float:
     return K_s * K_b / den
 
 
+def _no_inter_axle_bending(truck_type: str, k_b: float | None) -> None:
+    if k_b:
+        raise InfeasibleSuspension(
+            f"truck type {truck_type} has no inter-axle bending connection: k_b must be 0 "
+            "(a direct inter-axle shear k_s is allowed)"
+        )
+
+
 def resolve_primary(
     truck_type: str,
     *,
@@ -88,11 +103,15 @@ def resolve_primary(
 ) -> Primary:
     """Resolve either input form into both (eqs 3.1-3.11).
 
-    Framed trucks (C, CD, US, USD) carry all inter-wheelset stiffness through the frame: from
-    (K_b, K_s, a_s) the axlebox stiffnesses follow and K_s is bounded by eqs 3.3 / 3.11.  R and
-    UW trucks add a direct inter-axle connection: K_b comes from the primary yaw springs and any
-    shear stiffness above what the frame provides is the inter-axle k_s (needs K_py), or, without
-    K_py, the whole K_s is taken as inter-axle (the frameless 4-DOF model of eqs 3.16-3.19).
+    Framed trucks (C, CD, US, USD) carry the inter-wheelset stiffness through the frame: from
+    (K_b, K_s, a_s) the axlebox stiffnesses follow and K_s is bounded by eqs 3.3 / 3.11.  They may
+    add a direct inter-axle shear ``k_s`` (never ``k_b``): in the generalized form K_s is then the
+    TOTAL shear, the frame carries K_s − k_s (> 0, bounded by eqs 3.3 / 3.11, K_py from eq 3.10
+    with it); in the physical form K_s = frame shear (eqs 3.2 / 3.5b) + k_s.  k_s acts at the
+    shear centre a_s (see the module docstring), so a_s keeps eq 3.4.  R and UW trucks add a
+    direct inter-axle connection: K_b comes from the primary yaw springs and any shear stiffness
+    above what the frame provides is the inter-axle k_s (needs K_py), or, without K_py, the
+    whole K_s is taken as inter-axle (the frameless 4-DOF model of eqs 3.16-3.19).
     """
     framed = truck_type in ("C", "CD", "US", "USD")
     symmetric = truck_type in ("C", "CD", "R", "UW")
@@ -113,17 +132,30 @@ def resolve_primary(
         if symmetric and a != 0.0:
             raise InfeasibleSuspension(f"truck type {truck_type} is symmetric: a_s must be 0")
         if framed:
-            if k_b or k_s:
-                raise InfeasibleSuspension(
-                    f"truck type {truck_type} has no inter-axle connection: k_b, k_s must be 0"
-                )
+            _no_inter_axle_bending(truck_type, k_b)
             if K_py is not None:
                 raise InfeasibleSuspension(
                     f"for truck type {truck_type} K_py follows from K_s (eq 3.10): give one"
                 )
+            ks_inter = k_s or 0.0
+            K_frame = K_s - ks_inter
+            if K_frame <= 0.0:
+                raise InfeasibleSuspension(
+                    f"K_s = {K_s:.4g} N/m is the total shear of the {truck_type} truck and must "
+                    f"exceed the direct inter-axle k_s = {ks_inter:.4g} N/m: the frame needs a "
+                    "positive shear K_s - k_s (raise K_s or lower k_s)"
+                )
             kx1, kx2 = longitudinal_from_bending(K_b, a, d_p, b)
-            kpy = lateral_from_shear(K_b, K_s, a, b)
-            return Primary(kx1, kx2, kpy, 0.0, 0.0, K_b, K_s, a)
+            try:
+                kpy = lateral_from_shear(K_b, K_frame, a, b)
+            except InfeasibleSuspension as exc:
+                if not ks_inter:
+                    raise
+                raise InfeasibleSuspension(
+                    f"frame part of the shear K_s - k_s = {K_frame:.4g} N/m (K_s = {K_s:.4g}, "
+                    f"k_s = {ks_inter:.4g}): {exc}"
+                ) from None
+            return Primary(kx1, kx2, kpy, 0.0, ks_inter, K_b, K_s, a)
         # R / UW: primary yaw springs give K_b (k_b = 0 unless given); k_s takes the rest.
         kb_inter = k_b or 0.0
         if kb_inter >= K_b:
@@ -154,10 +186,8 @@ def resolve_primary(
     if K_py is None:
         raise InfeasibleSuspension("physical primary needs K_py")
     kb_i, ks_i = k_b or 0.0, k_s or 0.0
-    if framed and (kb_i or ks_i):
-        raise InfeasibleSuspension(
-            f"truck type {truck_type} has no inter-axle connection: k_b, k_s must be 0"
-        )
+    if framed:
+        _no_inter_axle_bending(truck_type, kb_i)
     Kb = bending_from_physical(kx1, kx2, d_p, kb_i)
     Ks = shear_from_physical(kx1, kx2, K_py, d_p, b, ks_i)
     return Primary(kx1, kx2, K_py, kb_i, ks_i, Kb, Ks, asymmetry_from_physical(kx1, kx2, b))

@@ -11,7 +11,10 @@ positive anticlockwise seen from above, so a rigid truck yawing by ψ has y1 = +
   in yaw (K_x1 leading, K_x2 trailing: eqs 3.6-3.8); CD and USD add the primary yaw damper
   C_pψ in series with K_dψ (eqs 3.20-3.22) as a massless coordinate per wheelset.  K_b, K_s, a_s
   are then derived quantities: condensing the massless frame out of the static stiffness gives
-  exactly :func:`inter_wheelset_stiffness` with eqs 3.4, 3.5(a), 3.5(b) (tested).
+  exactly :func:`inter_wheelset_stiffness` with eqs 3.4, 3.5(a), 3.5(b) (tested).  An optional
+  direct inter-axle shear ``k_s`` (the direct b²K_s, (bK_s − a_sK_s) y2 terms of eq 3.21) joins
+  the wheelsets at the shear centre a_s (:func:`inter_axle_shear`), so the condensed stiffness
+  is inter_wheelset_stiffness(K_b, K_s, a_s) with K_s = frame + k_s (tested).
 
 The frame has no secondary suspension in this model (the thesis' Chapter 3 truck carries no car
 body); :mod:`railcli.model.car17` is the full vehicle.
@@ -55,6 +58,13 @@ def inter_wheelset_stiffness(K_b: Any, K_s: Any, a_s: Any, b: Any) -> np.ndarray
     bend[..., 1], bend[..., 3] = 1.0, -1.0
     add_spring(K, K_b, bend)
     return K
+
+
+def inter_axle_shear(k_s: Any, a_s: Any, b: Any) -> np.ndarray:
+    """Direct inter-axle shear spring of a framed truck in (y1, ψ1, y2, ψ2): k_s at the point a_s
+    ahead of the truck centre (strain y1 − y2 − (b − a_s)ψ1 − (b + a_s)ψ2, eq 3.12), i.e.
+    ``inter_wheelset_stiffness(0, k_s, a_s, b)``; it adds to the frame's generalized shear."""
+    return inter_wheelset_stiffness(0.0, k_s, a_s, b)
 
 
 def _batch_shape(p: Any) -> tuple[int, ...]:
@@ -127,6 +137,8 @@ def truck_system(p: Any) -> LinearSystem:
             idm = 6 + (iy // 2)
             add_spring(s["K"], p.K_dpsi, _unit(batch, n, {ipsi: 1.0, idm: -1.0}))  # eq 3.21
             add_spring(s["C0"], p.C_ppsi, _unit(batch, n, {idm: 1.0, 5: -1.0}))  # eqs 3.20, 3.22
+    if np.any(np.asarray(p.k_s) != 0):  # direct inter-axle shear besides the frame
+        s["K"][..., :4, :4] += inter_axle_shear(p.k_s, p.a_s, b)
     _add_wheelset(s, p, 0, 1, p.f11_lead_factor)
     _add_wheelset(s, p, 2, 3, p.f11_trail_factor)
     s["M"][..., 4, 4] += p.M_t

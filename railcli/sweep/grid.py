@@ -314,7 +314,9 @@ def apply_point(base: Case, point: dict[str, Any]) -> Case:
         else:  # pragma: no cover - check_path refuses bare tables
             touched[top] = value
     data.update(touched)
-    return Case.model_validate(data)
+    case = Case.model_validate(data)
+    case._source_dir = base._source_dir  # profile paths stay relative to the case file
+    return case
 
 
 def describe_point(index: int, point: dict[str, Any]) -> str:
