@@ -114,13 +114,11 @@ def show(
     as_json: Annotated[bool, typer.Option("--json", help="JSON instead of TOML")] = False,
 ) -> None:
     """Print the resolved case (defaults, inheritance and overrides applied)."""
-    from railcli.runner import resolved_toml
+    from railcli.runner import resolved_data, resolved_toml
 
     loaded = guarded(lambda: load_case(case, set_ or []))
     if as_json:
-        data = loaded.case.model_dump(mode="json", by_alias=True, exclude_none=True)
-        data["case"].pop("extends", None)
-        sys.stdout.write(json.dumps(data, indent=2) + "\n")
+        sys.stdout.write(json.dumps(resolved_data(loaded.case), indent=2) + "\n")
     else:
         sys.stdout.write(resolved_toml(loaded.case))
 

@@ -12,7 +12,7 @@ import tomli_w
 
 from railcli.analyses import registry
 from railcli.analyses.base import AnalysisResult, Figure, RunContext, Scalar, SolverError
-from railcli.case.loader import LoadedCase
+from railcli.case.loader import PATH_KEYS, LoadedCase
 from railcli.case.schema import Case
 from railcli.citations import CITATIONS
 from railcli.output import provenance as prov
@@ -31,11 +31,22 @@ class RunOutcome:
     wall_time_s: float = 0.0
 
 
-def resolved_toml(case: Case) -> str:
-    """The resolved case (defaults, inheritance and overrides applied) as TOML."""
+def resolved_data(case: Case) -> dict[str, Any]:
+    """The resolved case as plain tables: ``extends`` applied, file paths made absolute so the
+    resolved case runs from anywhere on this machine."""
     data = case.model_dump(mode="json", by_alias=True, exclude_none=True)
     data["case"].pop("extends", None)  # already applied
-    return tomli_w.dumps(_strip_none(data))
+    for table, keys in PATH_KEYS.items():
+        for key in keys:
+            val = data.get(table, {}).get(key)
+            if isinstance(val, str):
+                data[table][key] = str((case.source_dir / val).resolve())
+    return _strip_none(data)
+
+
+def resolved_toml(case: Case) -> str:
+    """The resolved case (defaults, inheritance and overrides applied) as TOML."""
+    return tomli_w.dumps(resolved_data(case))
 
 
 def _strip_none(v: Any) -> Any:

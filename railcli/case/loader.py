@@ -125,30 +125,25 @@ PATH_KEYS = {
 }
 
 
-def _anchor_paths(data: dict[str, Any], directory: Path) -> dict[str, Any]:
-    """Make relative file paths absolute against ``directory`` (the file that names them)."""
+def _map_paths(data: dict[str, Any], fn: Any) -> dict[str, Any]:
+    """Apply ``fn(path) -> path`` to every file-path value of ``data`` (in place)."""
     for table, keys in PATH_KEYS.items():
         sect = data.get(table)
-        if not isinstance(sect, dict):
-            continue
-        for key in keys:
-            val = sect.get(key)
-            if isinstance(val, str) and not Path(val).is_absolute():
-                sect[key] = str((directory / val).resolve())
+        if isinstance(sect, dict):
+            for key in keys:
+                if isinstance(sect.get(key), str):
+                    sect[key] = fn(sect[key])
     return data
+
+
+def _anchor_paths(data: dict[str, Any], directory: Path) -> dict[str, Any]:
+    """Make relative file paths absolute against ``directory`` (the file that names them)."""
+    return _map_paths(data, lambda v: v if Path(v).is_absolute() else str((directory / v).resolve()))
 
 
 def _relative_paths(data: dict[str, Any], directory: Path) -> dict[str, Any]:
     """Express anchored paths relative to ``directory`` (the case being run) for portability."""
-    for table, keys in PATH_KEYS.items():
-        sect = data.get(table)
-        if not isinstance(sect, dict):
-            continue
-        for key in keys:
-            val = sect.get(key)
-            if isinstance(val, str) and Path(val).is_absolute():
-                sect[key] = os.path.relpath(val, directory)
-    return data
+    return _map_paths(data, lambda v: os.path.relpath(v, directory) if Path(v).is_absolute() else v)
 
 
 _BARE = re.compile(r"^[A-Za-z_][A-Za-z0-9_.-]*$")
