@@ -1,0 +1,105 @@
+"""Curving models with a framed truck plus a direct inter-axle shear k_s: the half car (linear,
+eqs 4.1, C-70..C-77), the nonlinear half car (Ch. 6) and the linear-curving batch grouping."""
+
+from __future__ import annotations
+
+import copy
+from pathlib import Path
+
+import numpy as np
+import pytest
+
+from railcli.analyses import linear_curving
+from railcli.case.loader import load_case
+from railcli.curving.common import degrees_to_radius
+from railcli.curving.linear import CurvingModel, moment_balance, solve
+from railcli.curving.nonlinear import build_model
+from railcli.model.halfcar import halfcar_suspension
+from railcli.model.params import ModelParameters
+from railcli.model.truck2 import inter_wheelset_stiffness
+
+CASES = Path(__file__).resolve().parents[1] / "cases"
+KS = 5e6
+KAPPA = 1.0 / degrees_to_radius(np.array([1.0, 3.0, 6.0, 10.0]))
+
+
+def _sets(rel: str, k_s: float = KS) -> list[str]:
+    p0 = ModelParameters.from_case(load_case(CASES / rel).case)
+    return [f"truck.K_s={p0.K_s + k_s!r}", f"truck.k_s={k_s!r}"]
+
+
+def _pair(rel: str) -> tuple[ModelParameters, ModelParameters]:
+    p0 = ModelParameters.from_case(load_case(CASES / rel).case)
+    p1 = ModelParameters.from_case(load_case(CASES / rel, _sets(rel)).case)
+    return p0, p1
+
+
+@pytest.mark.parametrize("rel", ["designs/c_80_half.toml", "designs/usd_80_half.toml"])
+def test_halfcar_adds_the_shear_at_the_shear_centre(rel: str) -> None:
+    """K(k_s) − K(0) = eq 3.15 with (0, k_s, a_s) on the wheelsets, for the case's parameters and
+    for design arrays (K_s then the TOTAL shear, k_s the case's value)."""
+    p0, p1 = _pair(rel)
+    expect = np.zeros((8, 8))
+    expect[:4, :4] = inter_wheelset_stiffness(0.0, KS, p1.a_s, p1.b)
+    K0, K1 = halfcar_suspension(p0).K, halfcar_suspension(p1).K
+    np.testing.assert_allclose(K1 - K0, expect, rtol=1e-12, atol=1e-6)
+    grid = halfcar_suspension(p1, K_b=[p1.K_b, p1.K_b, p1.K_b], K_s=[p1.K_s, 0.5 * KS, KS + 1e8],
+                              a_s=p1.a_s)
+    np.testing.assert_allclose(grid.K[0], K1, rtol=1e-12, atol=1e-6)
+    assert np.all(np.isnan(grid.K[1:, 0, 0]))  # K_s ≤ k_s, frame part beyond eq 3.3/3.11
+    plain = halfcar_suspension(p0, K_b=[p0.K_b], K_s=[p0.K_s], a_s=p0.a_s)
+    np.testing.assert_allclose(plain.K[0], K0, rtol=1e-12, atol=1e-6)
+
+
+def test_c_truck_with_shear_curves_like_the_r_truck_with_the_same_springs() -> None:
+    """The C truck with k_s and an R truck with the same K_b, total K_s and K_py (the R path of
+    the half car splits K_s by eq 3.2 instead) give the same half car and the same curving."""
+    rel = "designs/c_80_half.toml"
+    _, c = _pair(rel)
+    r = ModelParameters.from_case(load_case(
+        CASES / rel, ["truck.type=R", f"truck.K_s={c.K_s!r}", f"truck.K_py={c.K_py!r}"]).case)
+    for kw in ({}, {"K_b": [c.K_b], "K_s": [c.K_s], "a_s": 0.0}):
+        Kc = halfcar_suspension(c, **kw).K
+        Kr = halfcar_suspension(r, **kw).K
+        np.testing.assert_allclose(Kc, Kr, rtol=1e-10, atol=1e-4)
+    sc = solve(CurvingModel.build(c, model="halfcar"), KAPPA, 0.05, flange="auto")
+    sr = solve(CurvingModel.build(r, model="halfcar"), KAPPA, 0.05, flange="auto")
+    np.testing.assert_allclose(sc.X, sr.X, rtol=1e-8, atol=1e-12)
+
+
+def test_halfcar_with_shear_keeps_the_centre_plate_balance_6_3() -> None:
+    """Internal k_s forces cancel in eq 6.3 only if the spring is consistent (energy form)."""
+    _, p = _pair("designs/usd_80_half.toml")
+    m = CurvingModel.build(p, model="halfcar")
+    sol = solve(m, KAPPA, 0.05, flange="auto")
+    scale = np.abs(sol.centre_plate_moment) + m.b * np.abs(sol.flange_force) + 1.0
+    assert np.max(np.abs(moment_balance(m, sol)) / scale) < 1e-6
+
+
+def test_nonlinear_model_shear_forces_are_those_of_eq_3_15() -> None:
+    """Residual(k_s) − residual(0) on the wheelset lateral / yaw rows = −K_inter x at any state,
+    with K_inter = eq 3.15 (0, k_s, a_s): the same spring as the linear models."""
+    rel = "designs/usd_80_half.toml"
+    lc = load_case(CASES / rel, _sets(rel))
+    m1, _ = build_model(lc.case, lc.path.parent)
+    m0 = copy.copy(m1)
+    m0.p = m1.p.replace(k_s=0.0)
+    rng = np.random.default_rng(3)
+    X = m1.initial_state() + np.concatenate(
+        [rng.normal(0, 2e-3, 3), [0, 0], rng.normal(0, 2e-3, 3), [0, 0], rng.normal(0, 2e-3, 4)])
+    d = m1.forces(X, 1e-3).residual - m0.forces(X, 1e-3).residual
+    x = X[[0, 1, 5, 6]]
+    expect = -inter_wheelset_stiffness(0.0, KS, m1.p.a_s, m1.p.b) @ x
+    np.testing.assert_allclose(d[[0, 3, 5, 8]], expect, rtol=1e-9, atol=1e-6)
+    others = np.delete(d, [0, 3, 5, 8])
+    assert np.max(np.abs(others)) < 1e-9 * np.max(np.abs(expect))
+
+
+def test_linear_curving_batch_does_not_mix_framed_trucks_of_different_shear() -> None:
+    rel = "designs/c_80_half.toml"
+    cases = [load_case(CASES / rel, s).case
+             for s in ([], _sets(rel))]
+    both = linear_curving.run_batch(cases)
+    one = [linear_curving.run_batch([c])[0] for c in cases]
+    assert both == one
+    assert both[0]["offflange_curvature_deg"] != both[1]["offflange_curvature_deg"]
