@@ -93,7 +93,8 @@ class RunContext:
 
 RunFn = Callable[["Case", RunContext], AnalysisResult]
 PlotFn = Callable[[AnalysisResult, "Case"], list[Figure]]
-#: evaluate many cases at once and return their scalar results (vectorized sweeps)
+#: evaluate many cases at once and return their scalar results (vectorized sweeps); an entry
+#: "warnings" (str or list of str) is reported in the point's message, not as a result
 BatchFn = Callable[[Sequence["Case"]], list[dict[str, Scalar]]]
 
 

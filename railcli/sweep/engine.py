@@ -109,6 +109,10 @@ def run_task(task: Task) -> list[dict[str, Any]]:
         times[j] += time.perf_counter() - t0
 
     def _merge(j: int, new: dict[str, Any]) -> None:
+        new = dict(new)
+        warns = new.pop("warnings", None)  # batch contract: warnings go to the message
+        if warns:
+            message[j].extend([warns] if isinstance(warns, str) else list(warns))
         for k, v in new.items():
             if k in scalars[j]:
                 raise SolverError(f"result {k!r} is produced by two analyses")
