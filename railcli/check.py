@@ -7,7 +7,7 @@ from pathlib import Path
 from rich.markup import escape
 
 from railcli.analyses.base import RunContext, SolverError
-from railcli.case.loader import LoadedCase
+from railcli.case.loader import CaseError, LoadedCase
 from railcli.runner import AnalysisUnavailable, run_case
 
 
@@ -25,7 +25,11 @@ def check_case(loaded: LoadedCase, out_root: Path) -> tuple[list[tuple[str, ...]
     name = case.case.name
     try:
         outcome = run_case(loaded, out_root, RunContext(quiet=True))
-    except (SolverError, AnalysisUnavailable) as exc:
+    except CaseError:
+        raise
+    except Exception as exc:  # noqa: BLE001 - a failing analysis fails its expectations
+        if not isinstance(exc, (SolverError, AnalysisUnavailable)):
+            exc = f"{type(exc).__name__}: {exc}"
         rows = [
             (name, key, _fmt(e.value), escape(f"error: {exc}"), _fmt(e.thesis), "FAIL",
              escape(e.source))

@@ -94,10 +94,13 @@ SetOpt = Annotated[
 @app.command()
 def validate(cases: CaseArg, set_: SetOpt = None) -> None:
     """Validate case files: OK or the errors of each."""
+    from railcli.runner import check_model_inputs
+
     bad = 0
     for path in cases:
         try:
-            load_case(path, set_ or [])
+            lc = load_case(path, set_ or [])
+            check_model_inputs(lc.case, RunContext(case_path=lc.path))
         except CaseError as exc:
             bad += 1
             _print_faults(exc.faults)
@@ -209,8 +212,13 @@ def check(
             continue
         if not lc.case.expect:
             continue
+        try:
+            rows, fail = check_case(lc, root)
+        except CaseError as exc:  # input that only the analyses can reject (runner)
+            n_bad += 1
+            _print_faults(exc.faults)
+            continue
         n_run += 1
-        rows, fail = check_case(lc, root)
         n_fail += fail
         for r in rows:
             table.add_row(*r)

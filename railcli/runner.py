@@ -12,7 +12,7 @@ import tomli_w
 
 from railcli.analyses import registry
 from railcli.analyses.base import AnalysisResult, Figure, RunContext, Scalar, SolverError
-from railcli.case.loader import PATH_KEYS, LoadedCase
+from railcli.case.loader import PATH_KEYS, CaseError, Fault, LoadedCase
 from railcli.case.schema import Case
 from railcli.citations import CITATIONS
 from railcli.output import provenance as prov
@@ -57,8 +57,28 @@ def _strip_none(v: Any) -> Any:
     return v
 
 
+def check_model_inputs(case: Case, ctx: RunContext) -> None:
+    """Bad input (exit 2) that validation cannot see because it depends on the analyses run: the
+    17-DOF car and the nonlinear half car need the frame's K_py, which a frameless R / UW truck
+    given as (K_b, K_s) lacks."""
+    if case.primary().K_py is not None:
+        return
+    need = [what for what, used in (
+        ("eigen with model = 'car' (17 DOF; model = 'truck' does without)",
+         "eigen" in case.case.analysis and case.analysis.eigen.model == "car"),
+        ("nonlinear_curving (truck + half car)", "nonlinear_curving" in case.case.analysis),
+    ) if used]
+    if need:
+        raise CaseError([Fault(
+            str(ctx.case_path or case.case.name), "truck.K_py",
+            f"{' and '.join(need)} needs the primary lateral stiffness per axlebox of the "
+            f"{case.truck.type} truck's frame: give [truck] K_py",
+        )])
+
+
 def run_analyses(case: Case, ctx: RunContext) -> list[AnalysisResult]:
     """Compute every analysis of the case (no files written)."""
+    check_model_inputs(case, ctx)
     results = []
     for name in case.case.analysis:
         try:

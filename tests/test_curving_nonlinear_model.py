@@ -165,3 +165,24 @@ def test_every_creep_law_solves(law):
     np.testing.assert_allclose(cl["aoa_lead_mrad"], cv["aoa_lead_mrad"], rtol=0.25)
     np.testing.assert_allclose(cl["lateral_force_lead_high_N"], cv["lateral_force_lead_high_N"],
                                rtol=0.25)
+
+
+@pytest.mark.parametrize("direction", ["forward", "reverse"])
+def test_uw_independently_rotating_axle_follows_direction(direction):
+    """UW: the f11 = 0 wheelset trails forward and leads in reverse (§3.4), as in the linear
+    App. C.7 model; small curvature, tread contact, so both models must agree (within 6 % in
+    reverse, where the IRW leading axle sits 1 mm toward the low rail; a rigid leading axle
+    instead flips the sign of its angle of attack)."""
+    D = np.array([0.25, 0.5])
+    sets = ("truck.type='UW'", f"truck.direction='{direction}'")
+    case, model, sol = _solve("designs/r_80_full.toml", D, *sets)
+    cols, _ = curving_table(model, sol)
+    p = ModelParameters.from_case(case)
+    assert (p.f11_lead_factor, p.f11_trail_factor) == ((1.0, 0.0) if direction == "forward"
+                                                        else (0.0, 1.0))
+    lm = linear.CurvingModel.build(p, model="halfcar", saturation=True, law=case.creep.law)
+    ls = linear.solve(lm, curvature_of(D), 0.0, flange="free")
+    aoa = ls.aoa(p.b) * 1e3
+    scale = np.max(np.abs(aoa))
+    np.testing.assert_allclose(cols["aoa_lead_mrad"], aoa[:, 0], atol=0.1 * scale)
+    np.testing.assert_allclose(cols["aoa_trail_mrad"], aoa[:, 1], atol=0.1 * scale)

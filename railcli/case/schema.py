@@ -11,7 +11,7 @@ import math
 from pathlib import Path
 from typing import Annotated, Any, Literal
 
-from pydantic import BeforeValidator, Field, PrivateAttr, field_validator, model_validator
+from pydantic import BeforeValidator, Field, PrivateAttr, model_validator
 
 from railcli.case.base import Section
 from railcli.case.options.curving import (
@@ -431,11 +431,6 @@ class Case(Section):
     def source_dir(self) -> Path:
         """Directory profile paths are resolved against (the working directory if unknown)."""
         return self._source_dir if self._source_dir is not None else Path.cwd()
-
-    @field_validator("expect")
-    @classmethod
-    def _expect_names(cls, v: dict[str, Expectation]) -> dict[str, Expectation]:
-        return v
 
     @model_validator(mode="after")
     def _feasible(self) -> Case:

@@ -6,8 +6,7 @@ from pathlib import Path
 
 import typer
 
-from railcli.contact.generate import default_directory, write_profiles
-from railcli.contact.profile import ProfileError, read_profile
+# The profile modules import scipy.interpolate (~0.3 s): imported in the commands, not at start-up.
 
 profiles_app = typer.Typer(help="Wheel and rail profiles: generate the nominal ones, show one.")
 
@@ -17,6 +16,8 @@ def generate_cmd(
     directory: Path = typer.Option(None, "--dir", help="output directory (default: profiles/)"),
 ) -> None:
     """Write S1002, UIC60, AAR 1:20 and cone profiles (SIMPACK format)."""
+    from railcli.contact.generate import default_directory, write_profiles
+
     for p in write_profiles(directory or default_directory()):
         typer.echo(str(p))
 
@@ -32,6 +33,8 @@ def show_cmd(
 
     matplotlib.use("Agg")
     import matplotlib.pyplot as plt
+
+    from railcli.contact.profile import ProfileError, read_profile
 
     try:
         prof = read_profile(file, kind)  # type: ignore[arg-type]

@@ -13,6 +13,7 @@ from typing import TYPE_CHECKING, Any
 
 import numpy as np
 
+from railcli.creep.kalker import scale_to_load
 from railcli.creep.laws import creep_forces
 
 if TYPE_CHECKING:  # pragma: no cover
@@ -50,12 +51,8 @@ class CreepSetup:
                    ab0=(float(a), float(b)), polach=cr.polach, fastsim=cr.fastsim)
 
     def coefficients(self, N: np.ndarray) -> tuple[np.ndarray, ...]:
-        """(f11, f22, f23, f33) at the loads N: eqs 2.19-2.22."""
-        q = np.maximum(N, 0.0) / self.N_w
-        q13 = np.cbrt(q)
-        q23 = q13 * q13
-        f11, f22, f23, f33 = self.f0
-        return f11 * q23, f22 * q23, f23 * q, f33 * q23 * q23
+        """(f11, f22, f23, f33) at the loads N: eqs 2.19-2.22 (negative loads count as 0)."""
+        return tuple(scale_to_load(*self.f0, np.maximum(N, 0.0), self.N_w))
 
     def ellipse(self, N: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
         """Contact semi-axes (m) at the loads N, ∝ N^(1/3)."""

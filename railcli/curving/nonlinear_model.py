@@ -100,7 +100,9 @@ class TruckHalfCarModel:
         self.hand = 1.0 if hand >= 0 else -1.0
         self.x = np.array([p.b, -p.b])  # lead, trail axle positions
         self.K_x = np.array([p.K_x1, p.K_x2])
-        self.f11_factor = np.array([1.0, p.f11_trail_factor])[:, None, None]
+        # f11 per axle: 0 on the UW truck's independently rotating wheelset, which trails in
+        # forward running and leads in reverse (ModelParameters.from_case)
+        self.f11_factor = np.array([p.f11_lead_factor, p.f11_trail_factor])[:, None, None]
         self.P = p.W_A  # axle load incl. the wheelset's own weight (thesis W_A = 2 N_w)
         N_w = p.N_w
         #: unknown scales: y, ψ, β̂ in 1e-3; loads in N_w
@@ -193,8 +195,9 @@ class TruckHalfCarModel:
         R_yaw = mz + Mpz + Miz
         axle_y, axle_z = np.cos(c.roll), np.sin(c.roll)
         R_spin = my * axle_y + mz * axle_z
-        if p.f11_trail_factor == 0.0:  # UW: independently rotating trailing wheels
-            R_spin = np.stack([R_spin[..., 0], bsp[..., 1] * p.N_w * p.r0], -1)
+        irw = self.f11_factor[:, 0, 0] == 0.0  # UW: independently rotating wheels, no spin DOF
+        if irw.any():
+            R_spin = np.where(irw, bsp * p.N_w * p.r0, R_spin)
         # secondary (C-47..C-56): lateral 2 K_sy, roll 2 K_sz d_s², yaw with break-away
         e = yt - yc - p.h_cs * phic
         Fsy = -2.0 * p.K_sy * e  # on the truck

@@ -30,6 +30,7 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
+from railcli.creep.kalker import scale_to_load  # eqs 2.19-2.22
 from railcli.model.params import G_ACC, ModelParameters
 from railcli.model.truck2 import inter_wheelset_stiffness  # eq 3.15
 from railcli.model.wheelset import creep_stiffness  # wheelset rows of eqs 4.2-4.3, C-62, C-63
@@ -79,10 +80,9 @@ def wheel_loads(N_w, h_cg: float, a: float, phi_d):
 
 def load_scaled_coefficients(f11, f22, f23, f33, N, N_w):
     """Eqs 2.19-2.22: creep coefficients at wheel load N (Hertz: f11, f22 ∝ N^(2/3), f23 ∝ N,
-    f33 ∝ N^(4/3))."""
-    q = np.maximum(np.asarray(N, float), 0.0) / N_w
-    c = np.cbrt(q)
-    return f11 * c**2, f22 * c**2, f23 * q, f33 * c**4
+    f33 ∝ N^(4/3)); a negative load (lifted wheel) counts as 0.
+    :func:`railcli.creep.kalker.scale_to_load` with the load clipped."""
+    return scale_to_load(f11, f22, f23, f33, np.maximum(np.asarray(N, float), 0.0), N_w)
 
 
 @dataclass
@@ -286,16 +286,17 @@ def truck_suspension(p: ModelParameters, K_b=None, K_s=None, a_s=None) -> Suspen
     return Suspension(TRUCK_DOFS, K, e_k, e_p)
 
 
-def frame_lateral_stiffness(p: ModelParameters, K_b, K_s, chosen_K_py: float):
+def frame_lateral_stiffness(p: ModelParameters, K_b, K_s, chosen_K_py: float, k_b=0.0):
     """K_py per axlebox and inter-axle k_s of a frameless (R, UW) truck in the half car.
 
     The frame is needed to carry the car body; it takes ``chosen_K_py`` (or the case's K_py)
     unless K_s is below what that frame path alone gives (eq 3.2), in which case the frame alone
-    realizes K_s (eq 3.10) and k_s = 0.  K_b and K_s of the wheelset pair are kept exactly.
+    realizes K_s (eq 3.10) and k_s = 0.  K_b and K_s of the wheelset pair are kept exactly; the
+    primary yaw springs carry K_b − k_b (eq 3.1, ``k_b`` the direct inter-axle bending).
     """
     from railcli.model.suspension import shear_from_physical
 
-    K_b, K_s = np.broadcast_arrays(np.asarray(K_b, float), np.asarray(K_s, float))
+    K_b, K_s = np.broadcast_arrays(np.asarray(K_b, float) - k_b, np.asarray(K_s, float))
     kpx = K_b / p.d_p**2
     kpy = np.full(K_b.shape, p.K_py if p.K_py is not None else chosen_K_py)
     frame = shear_from_physical(kpx, kpx, kpy, p.d_p, p.b)
@@ -335,7 +336,7 @@ def halfcar_suspension(p: ModelParameters, K_b=None, K_s=None, a_s=None,
             k_b = np.full(K_b.shape, p.k_b)
             k_s = np.full(K_b.shape, p.k_s)
         else:
-            kpy, k_s = frame_lateral_stiffness(p, K_b, K_s, chosen_K_py)
+            kpy, k_s = frame_lateral_stiffness(p, K_b, K_s, chosen_K_py, p.k_b)
             k_b = np.full(K_b.shape, p.k_b)
             notes.append(f"frame lateral primary K_py = {float(np.ravel(kpy)[0]):.4g} N/m per "
                          f"axlebox, inter-axle k_s = {float(np.ravel(k_s)[0]):.4g} N/m")
