@@ -25,11 +25,13 @@ app = typer.Typer(
     no_args_is_help=True,
     add_completion=False,
     pretty_exceptions_enable=False,
+    rich_markup_mode=None,  # help texts mention [tables]: print them as written
 )
 # Wide tables when the output is not a terminal (CI logs, pipes): rich would wrap at 80 columns.
 _WIDTH = None if sys.stdout.isatty() else 180
-out = Console(highlight=False, width=_WIDTH)
-err = Console(stderr=True, highlight=False, width=None if sys.stderr.isatty() else 180)
+out = Console(highlight=False, emoji=False, width=_WIDTH)
+err = Console(stderr=True, highlight=False, emoji=False,
+              width=None if sys.stderr.isatty() else 180)
 
 _DEBUG = {"on": False}
 
@@ -73,7 +75,15 @@ def guarded(fn: Callable[[], Any]) -> Any:
         raise typer.Exit(1) from None
     except typer.Exit:
         raise
+    except KeyboardInterrupt:
+        err.print("interrupted (a sweep continues with --resume)")
+        raise typer.Exit(130) from None
     except Exception as exc:  # noqa: BLE001 - an internal error still gets a clean message
+        from railcli.contact.profile import ProfileError
+
+        if isinstance(exc, ProfileError):
+            err.print(f"[bold red]error[/]: {escape(str(exc))}", soft_wrap=True)
+            raise typer.Exit(2) from None
         if _DEBUG["on"]:
             traceback.print_exc()
         err.print(
@@ -85,6 +95,9 @@ def guarded(fn: Callable[[], Any]) -> Any:
 
 
 CaseArg = Annotated[list[Path], typer.Argument(help="case file(s)", show_default=False)]
+CasesOrDirs = Annotated[
+    list[Path], typer.Argument(help="case files or directories", show_default=False)
+]
 SetOpt = Annotated[
     list[str] | None,
     typer.Option("--set", help="override a field: dotted.path=value (repeatable)"),
@@ -92,12 +105,12 @@ SetOpt = Annotated[
 
 
 @app.command()
-def validate(cases: CaseArg, set_: SetOpt = None) -> None:
-    """Validate case files: OK or the errors of each."""
+def validate(cases: CasesOrDirs, set_: SetOpt = None) -> None:
+    """Validate case files (directories: every *.toml below): OK or the errors of each."""
     from railcli.runner import check_model_inputs
 
     bad = 0
-    for path in cases:
+    for path in _collect(cases):
         try:
             lc = load_case(path, set_ or [])
             check_model_inputs(lc.case, RunContext(case_path=lc.path))
@@ -222,8 +235,12 @@ def check(
         n_fail += fail
         for r in rows:
             table.add_row(*r)
-    out.print(table)
+    if n_run:
+        out.print(table)
     out.print(f"{n_run} case(s) checked, {n_fail} expectation(s) failed, {n_bad} invalid file(s)")
+    if not n_run and not n_bad:
+        err.print("[yellow]warning[/]: no case with an " + escape("[expect]") + " table was found",
+                  soft_wrap=True)
     if n_bad:
         raise typer.Exit(2)
     if n_fail:
@@ -235,11 +252,9 @@ def schema(
     output: Annotated[Path | None, typer.Option("--output", "-o", help="write to a file")] = None,
 ) -> None:
     """Print the JSON Schema of the case format (for editor completion and validation)."""
-    from railcli.case.schema import Case
+    from railcli.case.json_schema import editor_schema
 
-    data = Case.model_json_schema(by_alias=True)
-    data["$schema"] = "https://json-schema.org/draft/2020-12/schema"
-    data["title"] = "railcli case file"
+    data = editor_schema()
     text = json.dumps(data, indent=2) + "\n"
     if output:
         output.write_text(text, encoding="utf-8")

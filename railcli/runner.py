@@ -61,6 +61,15 @@ def check_model_inputs(case: Case, ctx: RunContext) -> None:
     """Bad input (exit 2) that validation cannot see because it depends on the analyses run: the
     17-DOF car and the nonlinear half car need the frame's K_py, which a frameless R / UW truck
     given as (K_b, K_s) lacks."""
+    file = str(ctx.case_path or case.case.name)
+    wr = case.wheel_rail
+    names = case.case.analysis
+    if "contact_geometry" in names and not (wr.wheel_profile and wr.rail_profile):
+        raise CaseError([Fault(file, "wheel_rail.wheel_profile",
+                               "contact_geometry needs wheel_profile and rail_profile")])
+    if "tradeoff" in names and case.truck.type not in ("C", "R", "US", "UW"):
+        raise CaseError([Fault(file, "truck.type", "the trade-off (Ch. 4) covers the two-axle "
+                               "trucks C, R, US, UW", case.truck.type)])
     if case.primary().K_py is not None:
         return
     need = [what for what, used in (
@@ -70,7 +79,7 @@ def check_model_inputs(case: Case, ctx: RunContext) -> None:
     ) if used]
     if need:
         raise CaseError([Fault(
-            str(ctx.case_path or case.case.name), "truck.K_py",
+            file, "truck.K_py",
             f"{' and '.join(need)} needs the primary lateral stiffness per axlebox of the "
             f"{case.truck.type} truck's frame: give [truck] K_py",
         )])
@@ -113,6 +122,15 @@ def run_case(
     case = loaded.case
     ctx = ctx or RunContext()
     ctx.case_path = loaded.path
+    root = Path(out_root) if out_root is not None else Path(case.output.directory)
+    final = root / case.case.name
+    try:
+        final.parent.mkdir(parents=True, exist_ok=True)
+        if not os.access(final.parent, os.W_OK):
+            raise PermissionError(f"{final.parent} is not writable")
+    except OSError as exc:
+        raise CaseError([Fault(str(root), "--out", f"cannot write the output directory: {exc}")]
+                        ) from None
     t0 = time.perf_counter()
     results = run_analyses(case, ctx)
     scalars = merge_scalars(results)
@@ -126,9 +144,6 @@ def run_case(
             if spec.plot is not None:
                 figures.extend(spec.plot(res, case))
     wall = time.perf_counter() - t0
-
-    root = Path(out_root) if out_root is not None else Path(case.output.directory)
-    final = root / case.case.name
     resolved = resolved_toml(case)
     case_hash = prov.sha256_text(resolved)
     env = prov.environment()

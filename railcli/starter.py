@@ -16,8 +16,8 @@ BASE_NAME = Path("cases") / "base" / "appendix_e.toml"
 _TRUCKS = {
     "C": ("5.0e6", "2.0e6", []),
     "CD": ("1.0e6", "4.0e5", ["C_ppsi = 2.0e5   # N·m·s/rad, §5.3", "K_dpsi = 2.0e6   # N·m/rad"]),
-    "R": ("1.75e6", "1.0e7", []),
-    "UW": ("1.75e6", "1.0e7", []),
+    "R": ("1.75e6", "1.0e7", ["K_py = 6.08e6     # N/m per axlebox, frame of the 17-DOF car / half car"]),
+    "UW": ("1.75e6", "1.0e7", ["K_py = 6.08e6     # N/m per axlebox, frame of the 17-DOF car / half car"]),
     "US": ("3.8e6", "2.0e6", ["a_s = 0.5         # m, unsymmetric parameter (eq 3.4)"]),
     "USD": (
         "7.43e5", "4.0e5",
@@ -47,8 +47,20 @@ def starter_case(target: Path, truck: str, analysis: str) -> str:
     if analysis not in names():
         raise CaseError([Fault("--analysis", "case.analysis",
                                f"expected one of {', '.join(names())}", analysis)])
+    if analysis == "tradeoff" and truck not in ("C", "R", "US", "UW"):
+        raise CaseError([Fault("--truck", "truck.type", "the trade-off (Ch. 4) covers the "
+                               "two-axle trucks C, R, US, UW", truck)])
     base = find_base(target)
-    rel = os.path.relpath(base, target.resolve().parent)
+    here = target.resolve().parent
+    rel = os.path.relpath(base, here)
+    profiles = base.parents[2] / "profiles"
+    wheel_rail = ["[wheel_rail]", "conicity = 0.15"]
+    if analysis in ("contact_geometry", "nonlinear_curving"):
+        wheel_rail += [
+            "# AAR 1:20 wheel (70° flange) on UIC60 rails inclined 1:40, as in cases/usd_80.toml",
+            f'wheel_profile = "{os.path.relpath(profiles / "aar_1in20.prw", here)}"',
+            f'rail_profile = "{os.path.relpath(profiles / "uic60.prr", here)}"',
+        ]
     K_b, K_s, extra = _TRUCKS[truck]
     name = target.stem.replace(" ", "_") or "starter"
     lines = [
@@ -71,8 +83,7 @@ def starter_case(target: Path, truck: str, analysis: str) -> str:
         "[creep]",
         "kalker_fraction = 0.5   # the thesis' 50 % Kalker case",
         "",
-        "[wheel_rail]",
-        "conicity = 0.15",
+        *wheel_rail,
         "",
         "[track]",
         "curvature_deg = 6.0     # degree of curve, 100 ft chord",

@@ -93,6 +93,21 @@ def test_json_schema_is_complete() -> None:
     assert sch["$defs"]["Vehicle"]["additionalProperties"] is False
 
 
+def test_every_shipped_case_passes_the_editor_schema(repo: Path) -> None:
+    """What the README tells editors to use must accept the shipped cases and reject typos."""
+    import tomllib
+
+    import jsonschema
+
+    sch = json.loads(runner.invoke(app, ["schema"]).output)
+    validator = jsonschema.Draft202012Validator(sch)
+    for f in sorted((repo / "cases").rglob("*.toml")):
+        errors = list(validator.iter_errors(tomllib.loads(f.read_text())))
+        assert not errors, (f, errors[0].message)
+    bad = {"vehicle": {"M_cc": 1.0}, "wheel_rail": {"rail_inclination": "forty"}}
+    assert len(list(validator.iter_errors(bad))) == 2
+
+
 def test_init_writes_valid_case(tmp_path: Path) -> None:
     for truck in ("C", "R", "US", "UW", "CD", "USD"):
         f = tmp_path / f"{truck.lower()}.toml"
@@ -115,8 +130,8 @@ def test_profile_paths_are_relative_to_the_file_that_names_them(repo: Path, tmp_
     (tmp_path / "sub").mkdir()
     wheel = tmp_path / "prof" / "w.prw"
     rail = tmp_path / "prof" / "r.prr"
-    wheel.write_text("x")
-    rail.write_text("x")
+    wheel.write_bytes((repo / "profiles" / "aar_1in20.prw").read_bytes())
+    rail.write_bytes((repo / "profiles" / "uic60.prr").read_bytes())
     base = tmp_path / "base.toml"
     base.write_text(
         f'[case]\nname = "b"\nanalysis = "eigen"\nextends = "{repo}/cases/base/appendix_e.toml"\n'

@@ -8,7 +8,7 @@ import numpy as np
 import pytest
 import scipy.linalg
 
-from railcli.case.loader import load_case
+from railcli.case.loader import CaseError, load_case
 from railcli.model.car17 import car_system
 from railcli.model.params import ModelParameters
 from railcli.model.statespace import LinearSystem
@@ -183,8 +183,11 @@ def test_usd_reverse_swaps_axles_unless_dampers_are_switched() -> None:
     assert fwd.K_x1 < fwd.K_x2 and rev.K_x1 == fwd.K_x2 and rev.a_s == -fwd.a_s
     assert (sw.K_x1, sw.K_x2, sw.a_s) == (fwd.K_x1, fwd.K_x2, fwd.a_s)
     us_rev = _params("base/appendix_e.toml", "truck.type='US'", "truck.a_s=0.3",
-                     "truck.direction='reverse'", "truck.switched_dampers=true")
-    assert us_rev.K_x1 > us_rev.K_x2  # a US truck has no dampers to switch
+                     "truck.direction='reverse'")
+    assert us_rev.K_x1 > us_rev.K_x2  # reversed: the stiff axle leads
+    with pytest.raises(CaseError, match="switched_dampers needs primary yaw dampers"):
+        _params("base/appendix_e.toml", "truck.type='US'", "truck.a_s=0.3",
+                "truck.direction='reverse'", "truck.switched_dampers=true")
 
 
 def _descriptor_eigenvalues(sysm: LinearSystem, V: float) -> np.ndarray:

@@ -40,12 +40,16 @@ def _base_for(case: Case, typ: str) -> Case:
         a_s = o.us_a_s if o.us_a_s is not None else (t.a_s if t.type == "US" and t.a_s else
                                                      DEFAULT_US_A_S)
     K_b = t.K_b if t.K_b is not None else 1e6
-    K_s = min(t.K_s if t.K_s is not None else 1e5, 0.5 * K_b / (case.vehicle.b**2 - a_s**2))
+    K_s = t.K_s if t.K_s is not None else 1e5
+    if typ in ("C", "US"):  # framed: keep the base point inside the limit of eqs 3.3 / 3.11
+        K_s = min(K_s, 0.5 * K_b / (case.vehicle.b**2 - a_s**2))
     data = case.model_dump(by_alias=True)
     data["truck"] = {"type": typ, "K_b": K_b, "K_s": K_s, "a_s": a_s if typ == "US" else None}
     if typ in ("R", "UW") and t.type == typ and t.K_py is not None:
         data["truck"]["K_py"] = t.K_py
-    return Case.model_validate(data)
+    out = Case.model_validate(data)
+    out._source_dir = case._source_dir
+    return out
 
 
 def _critical_direct(case: Case, Kb: np.ndarray, Ks: np.ndarray) -> np.ndarray:

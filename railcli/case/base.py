@@ -6,6 +6,9 @@ from pydantic import BaseModel, ConfigDict
 
 
 class Section(BaseModel):
-    """A case-file table: unknown keys are errors, values are validated on assignment too."""
+    """A case-file table: unknown keys are errors, values are validated on assignment too, and
+    infinite or NaN numbers are refused."""
 
-    model_config = ConfigDict(extra="forbid", validate_assignment=True, populate_by_name=True)
+    model_config = ConfigDict(
+        extra="forbid", validate_assignment=True, populate_by_name=True, allow_inf_nan=False
+    )

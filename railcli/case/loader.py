@@ -169,6 +169,9 @@ def apply_overrides(data: dict[str, Any], overrides: list[str] | tuple[str, ...]
     out = copy.deepcopy(data)
     for text in overrides:
         keys, value = parse_override(text)
+        if keys == ["case", "extends"]:
+            raise CaseError([Fault("--set", "case.extends", "inheritance is resolved before "
+                                   "overrides: edit the case file instead", value)])
         node = out
         for k in keys[:-1]:
             nxt = node.setdefault(k, {})
@@ -276,11 +279,19 @@ def _check_files(case: Case, path: Path) -> None:
     wr = case.wheel_rail
     for key in ("wheel_profile", "wheel_profile_right", "rail_profile", "rail_profile_right"):
         name = getattr(wr, key)
-        if name is not None and not (path.parent / name).is_file():
-            faults.append(
-                Fault(str(path), f"wheel_rail.{key}", f"profile file not found: "
-                      f"{(path.parent / name).resolve()}", name)
-            )
+        if name is None:
+            continue
+        file = (path.parent / name).resolve()
+        if not file.is_file():
+            faults.append(Fault(str(path), f"wheel_rail.{key}", f"profile file not found: {file}",
+                                name))
+            continue
+        from railcli.contact.profile import ProfileError, read_profile
+
+        try:
+            read_profile(file, "rail" if key.startswith("rail") else "wheel")
+        except ProfileError as exc:
+            faults.append(Fault(str(path), f"wheel_rail.{key}", f"bad profile file: {exc}", name))
     if faults:
         raise CaseError(faults)
 

@@ -165,6 +165,11 @@ class Truck(Section):
     @model_validator(mode="after")
     def _dampers(self) -> Truck:
         has_damper = self.type in ("CD", "USD")
+        if self.switched_dampers and not has_damper:
+            raise ValueError(
+                f"switched_dampers needs primary yaw dampers: truck type {self.type} has none "
+                "(use CD or USD)"
+            )
         if has_damper and (self.C_ppsi is None or self.K_dpsi is None):
             raise ValueError(f"truck type {self.type} needs the yaw damper C_ppsi and K_dpsi")
         if not has_damper and (self.C_ppsi or self.K_dpsi):
@@ -247,8 +252,9 @@ class Creep(Section):
     E: Pos = _f(2.1e11, "Young's modulus of wheel and rail, Pa")
     nu: float = _f(0.28, "Poisson's ratio, -", gt=0, lt=0.5)
     rail_crown_radius: Pos = _f(0.3, "rail head transverse radius for Hertz when no profile, m")
-    wheel_transverse_radius: float = _f(
-        math.inf, "wheel tread transverse radius when no profile, m (inf: conical)"
+    wheel_transverse_radius: float | None = _f(
+        None, "wheel tread transverse radius when no profile, m (negative: concave; "
+        "omit for a straight, conical tread)"
     )
     polach: PolachParams = Field(default_factory=PolachParams)
     fastsim: FastsimParams = Field(default_factory=FastsimParams)

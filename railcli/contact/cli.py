@@ -36,6 +36,9 @@ def show_cmd(
 
     from railcli.contact.profile import ProfileError, read_profile
 
+    if kind not in (None, "wheel", "rail"):
+        typer.echo(f"error: --kind: expected 'wheel' or 'rail', got {kind!r}", err=True)
+        raise typer.Exit(2)
     try:
         prof = read_profile(file, kind)  # type: ignore[arg-type]
     except ProfileError as exc:
@@ -51,4 +54,7 @@ def show_cmd(
     ax.grid(alpha=0.3)
     target = out or file.with_suffix(file.suffix + ".png")
     fig.savefig(target, dpi=110)
+    data = target.with_suffix(".csv")  # the plotted points, beside the plot
+    data.write_text("y_mm,z_mm\n" + "".join(f"{a!r},{b!r}\n" for a, b in zip(s, z, strict=True)),
+                    encoding="utf-8")
     typer.echo(f"{target}  ({prof.kind}, {len(s)} points, y {s[0]:.2f} ... {s[-1]:.2f} mm)")

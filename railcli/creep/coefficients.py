@@ -9,6 +9,7 @@ rolling radius r0, ``rail_crown_radius`` and ``wheel_transverse_radius``, then K
 
 from __future__ import annotations
 
+import math
 from typing import TYPE_CHECKING
 
 import numpy as np
@@ -58,7 +59,8 @@ def ellipse_from_case(case: Case, N: ArrayLike | None = None) -> tuple[np.ndarra
     N_ = _load(case, N)
     if cr.source == "hertz":
         h = hertz_from_radii(N_, case.wheel_rail.r0, cr.rail_crown_radius,
-                             cr.wheel_transverse_radius, cr.E, cr.nu)
+                             math.inf if cr.wheel_transverse_radius is None else cr.wheel_transverse_radius,
+                             cr.E, cr.nu)
         return h.a, h.b
     a0, b0 = ellipse_from_coefficients(cr.f11, cr.f22, shear_modulus(cr.E, cr.nu), cr.nu)
     q = np.cbrt(N_ / case.vehicle.wheel_load)

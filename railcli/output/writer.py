@@ -90,6 +90,9 @@ def staging_dir(final: Path) -> Iterator[Path]:
     """A temporary directory beside ``final`` that replaces it on success, vanishes on failure."""
     final.parent.mkdir(parents=True, exist_ok=True)
     tmp = Path(tempfile.mkdtemp(prefix=f".{final.name}.tmp-", dir=final.parent))
+    umask = os.umask(0)
+    os.umask(umask)
+    os.chmod(tmp, 0o777 & ~umask)  # mkdtemp makes 0700; results are for everyone to read
     try:
         yield tmp
     except BaseException:

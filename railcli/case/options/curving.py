@@ -12,7 +12,9 @@ from railcli.case.base import Section
 
 class _CurvatureRange(Section):
     curvature_min_deg: float = Field(0.5, ge=0, description="first curvature, degrees (100 ft chord)")
-    curvature_max_deg: float = Field(15.0, gt=0, description="last curvature, degrees (100 ft chord)")
+    curvature_max_deg: float = Field(
+        15.0, gt=0, lt=60, description="last curvature, degrees (100 ft chord)"
+    )
     n_curvatures: int = Field(30, ge=2, le=10_000, description="curvatures in the range")
 
     @model_validator(mode="after")
@@ -30,7 +32,7 @@ class LinearCurvingOptions(_CurvatureRange):
         "halfcar", description="'truck': 4-DOF (eqs 4.2-4.3); 'halfcar': 8-DOF (App. C.7)"
     )
     saturation: bool = Field(True, description="saturate creep forces ([creep] law)")
-    curvature_max_deg: float = Field(12.0, gt=0, description="last curvature, degrees")
+    curvature_max_deg: float = Field(12.0, gt=0, lt=60, description="last curvature, degrees")
     gravitational_stiffness: bool | None = Field(
         None, description="contact-angle terms δ_o, Δ, Γ (eqs 2.47-2.49); default: as the "
         "thesis' model (off for 'truck', eqs 4.2-4.3; on for 'halfcar', C-70..C-73)")
@@ -47,13 +49,14 @@ class LinearCurvingOptions(_CurvatureRange):
 
 class NonlinearCurvingOptions(_CurvatureRange):
     eval_curvature_deg: float = Field(
-        12.0, gt=0, description="curvature whose results go into run.json, degrees"
+        12.0, gt=0, lt=60, description="curvature whose results go into run.json, degrees"
     )
     tolerance: float = Field(
         1e-9, gt=0, description="residual tolerance, relative to the static wheel load"
     )
     attitude_curvature_deg: float = Field(
-        10.0, gt=0, description="curvature of the curving-attitude plot (Figs 6.1-6.2), degrees"
+        10.0, gt=0, lt=60,
+        description="curvature of the curving-attitude plot (Figs 6.1-6.2), degrees",
     )
     flange_angle_deg: float = Field(
         70.0, gt=0, lt=90,
