@@ -52,29 +52,25 @@ def run(case: Case, ctx: RunContext) -> AnalysisResult:
     sp = np.concatenate([v[2] for v in sweeps.values()])
     cols: dict[str, np.ndarray] = {"creepage": s, "spin_1_m": phi}
     kw = {k: c[k] for k in ("N", "mu", "f11", "f22", "f23", "f33", "a", "b", "G", "nu")}
-    for law in LAWS:
-        F = creep_forces(law, xx, xy, sp, polach=case.creep.polach, fastsim=case.creep.fastsim,
-                         V=case.track.speed, **kw)
+    i: dict[str, int] = {}
+
+    def add(label: str, F: tuple[np.ndarray, np.ndarray, np.ndarray]) -> None:
         Fx, Fy, Mz = (np.split(v, len(sweeps)) for v in F)
-        i = {k: j for j, k in enumerate(sweeps)}
-        cols[f"{law}_Fx_long_N"] = Fx[i["long"]]
-        cols[f"{law}_Fy_lat_N"] = Fy[i["lat"]]
-        cols[f"{law}_Fy_spin_N"] = Fy[i["spin"]]
-        cols[f"{law}_Mz_spin_N_m"] = Mz[i["spin"]]
-        cols[f"{law}_F_comb_N"] = np.sign(s) * np.hypot(Fx[i["comb"]], Fy[i["comb"]])
-        cols[f"{law}_Fy_latspin_N"] = Fy[i["latspin"]]
+        i.update({k: j for j, k in enumerate(sweeps)})
+        cols[f"{label}_Fx_long_N"] = Fx[i["long"]]
+        cols[f"{label}_Fy_lat_N"] = Fy[i["lat"]]
+        cols[f"{label}_Fy_spin_N"] = Fy[i["spin"]]
+        cols[f"{label}_Mz_spin_N_m"] = Mz[i["spin"]]
+        cols[f"{label}_F_comb_N"] = np.sign(s) * np.hypot(Fx[i["comb"]], Fy[i["comb"]])
+        cols[f"{label}_Fy_latspin_N"] = Fy[i["latspin"]]
+
+    for law in LAWS:
+        add(law, creep_forces(law, xx, xy, sp, polach=case.creep.polach,
+                              fastsim=case.creep.fastsim, V=case.track.speed, **kw))
     p = case.creep.polach
     if (p.kA, p.kS, p.B) != (1.0, 1.0, 0.0):  # also show Polach 1999 (kA = kS = 1, constant μ)
         p99 = p.model_copy(update={"kA": 1.0, "kS": 1.0, "B": 0.0})
-        F = creep_forces("polach", xx, xy, sp, polach=p99, **kw)
-        Fx, Fy, Mz = (np.split(v, len(sweeps)) for v in F)
-        law = "polach_1999"
-        cols[f"{law}_Fx_long_N"] = Fx[i["long"]]
-        cols[f"{law}_Fy_lat_N"] = Fy[i["lat"]]
-        cols[f"{law}_Fy_spin_N"] = Fy[i["spin"]]
-        cols[f"{law}_Mz_spin_N_m"] = Mz[i["spin"]]
-        cols[f"{law}_F_comb_N"] = np.sign(s) * np.hypot(Fx[i["comb"]], Fy[i["comb"]])
-        cols[f"{law}_Fy_latspin_N"] = Fy[i["latspin"]]
+        add("polach_1999", creep_forces("polach", xx, xy, sp, polach=p99, **kw))
     # linear Kalker for reference
     cols["kalker_Fx_long_N"] = -c["f11"] * s
     cols["kalker_Fy_lat_N"] = -c["f22"] * s
