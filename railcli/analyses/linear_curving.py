@@ -6,15 +6,23 @@ index of the lead outer wheel (Fig 4.5).  On the flange (§4.4): the lead wheels
 clearance, the flange force as the constraint force, angle of attack and flange wear index
 (Figs 4.15-4.18).  Model: ``[analysis.linear_curving] model`` = 'halfcar' (8 DOF, App. C.7) or
 'truck' (4 DOF, eqs 4.2-4.3); creep saturated by ``[creep] law`` (Appendix D by default).
+With ``compare = [case files]`` every listed case is solved on this case's curvatures:
+table ``curving_comparison`` (columns ``<case>_<column>``), ``compare_<case>_<key>`` scalars at
+this case's track curvature and figures ``compare_*`` with all trucks (Figs 4.4, 4.5, 4.15-4.18).
 """
 
 from __future__ import annotations
 
+import json
 from collections.abc import Sequence
+from dataclasses import dataclass
+from typing import Any
 
 import numpy as np
 
 from railcli.analyses.base import AnalysisResult, AnalysisSpec, Figure, RunContext, Scalar, Table
+from railcli.analyses.compare import compare_scalars, compared_cases
+from railcli.case.loader import CaseError, Fault
 from railcli.case.schema import Case
 from railcli.curving.common import (
     curvature_grid,
@@ -46,19 +54,29 @@ def _hand(case: Case) -> float:
     return 1.0 if case.track.hand == "right" else -1.0
 
 
-def run(case: Case, ctx: RunContext) -> AnalysisResult:
+@dataclass
+class _Run:
+    """One case solved over a curvature grid (the pieces of its ``AnalysisResult``)."""
+
+    p: ModelParameters
+    offflange: dict[str, np.ndarray]
+    curving: dict[str, np.ndarray]
+    scalars: dict[str, Scalar]
+    warnings: list[str]
+    solver: dict[str, object]
+
+
+def _solve(case: Case, D: np.ndarray, R: np.ndarray, R_eval: float | None) -> _Run:
+    """Off-flange and on-flange solutions of ``case`` on curvatures ``D`` (radii ``R``) and its
+    point results at radius ``R_eval`` (None: tangent track, no point results)."""
     o = case.analysis.linear_curving
     p = ModelParameters.from_case(case)
     model = build_model(case, p)
     s = _hand(case)
     phi = s * case.track.cant_deficiency
-    D, R = curvature_grid(o.curvature_min_deg, o.curvature_max_deg, o.n_curvatures)
     with np.errstate(divide="ignore"):
         kappa = s / R
-    res = AnalysisResult("linear_curving", equations=list(EQUATIONS),
-                         citations=["narayanaswamy1998", "wickens1965", "vermeulen1964"])
-    res.warnings.extend(model.sus.notes)
-    ctx.log(f"linear curving: {o.model} model, {o.n_curvatures} curvatures")
+    warnings = list(model.sus.notes)
     free = solve(model, kappa, phi, flange="free")
     sol = solve(model, kappa, phi, flange="auto")
     b = p.b
@@ -70,14 +88,14 @@ def run(case: Case, ctx: RunContext) -> AnalysisResult:
     fwi = flange_wear_index(ff, aoa[:, 0])
     ea = elkins_allen_wear(st.Fx[:, 0, outer], st.Fy[:, 0, outer], st.xi_x[:, 0, outer],
                            st.xi_y[:, 0, outer])
-    res.tables.append(Table("offflange", {
+    offflange = {
         "curvature_deg": D, "radius_m": R,
         "y_lead_mm": 1e3 * s * free.y[:, 0], "y_trail_mm": 1e3 * s * free.y[:, 1],
         "aoa_lead_mrad": 1e3 * s * free.aoa(b)[:, 0],
         "aoa_trail_mrad": 1e3 * s * free.aoa(b)[:, 1],
         "flange_clearance_mm": np.full(D.shape, 1e3 * p.flange_clearance),
-    }))
-    res.tables.append(Table("curving", {
+    }
+    curving = {
         "curvature_deg": D, "radius_m": R,
         "on_flange": sol.on_flange.astype(int),
         "y_lead_mm": 1e3 * s * sol.y[:, 0], "y_trail_mm": 1e3 * s * sol.y[:, 1],
@@ -90,38 +108,113 @@ def run(case: Case, ctx: RunContext) -> AnalysisResult:
         "elkins_allen_lead_outer_N": ea,
         "centre_plate_moment_N_m": s * sol.centre_plate_moment,
         "moment_balance_residual_N_m": moment_balance(model, sol),
-    }))
+    }
+    scalars: dict[str, Scalar] = {}
     k_off = float(offflange_curvature(model, phi))
     if np.isfinite(k_off):
-        res.scalars["offflange_curvature_deg"] = float(radius_to_degrees(1.0 / k_off))
-        res.scalars["offflange_radius_m"] = 1.0 / k_off
+        scalars["offflange_curvature_deg"] = float(radius_to_degrees(1.0 / k_off))
+        scalars["offflange_radius_m"] = 1.0 / k_off
     else:
-        res.scalars["offflange_curvature_deg"] = None
-        res.scalars["offflange_radius_m"] = None
-        res.warnings.append("the lead wheelset does not move towards the flange: no limit")
+        scalars["offflange_curvature_deg"] = None
+        scalars["offflange_radius_m"] = None
+        warnings.append("the lead wheelset does not move towards the flange: no limit")
     rep = steering_report(p)
-    res.scalars["a_ps_m"] = rep.a_ps
-    res.scalars["perfect_steering_reachable"] = rep.reachable
+    scalars["a_ps_m"] = rep.a_ps
+    scalars["perfect_steering_reachable"] = rep.reachable
     if p.truck_type in ("US", "USD") and not rep.reachable:
-        res.warnings.append(rep.message)
-    if case.track.R is not None:
-        k = s / case.track.R
+        warnings.append(rep.message)
+    if R_eval is not None:
+        k = s / R_eval
         one = solve(model, k, phi, flange="auto")
-        res.scalars["track_curvature_deg"] = float(radius_to_degrees(case.track.R))
-        res.scalars["y_lead_mm"] = float(1e3 * s * one.y[0])
-        res.scalars["aoa_lead_mrad"] = float(1e3 * s * one.aoa(b)[0])
-        res.scalars["flange_force_N"] = float(-s * one.flange_force)
-        res.scalars["flange_wear_index_N_rad"] = float(
+        scalars["track_curvature_deg"] = float(radius_to_degrees(R_eval))
+        scalars["y_lead_mm"] = float(1e3 * s * one.y[0])
+        scalars["aoa_lead_mrad"] = float(1e3 * s * one.aoa(b)[0])
+        scalars["flange_force_N"] = float(-s * one.flange_force)
+        scalars["flange_wear_index_N_rad"] = float(
             flange_wear_index(-s * one.flange_force, one.aoa(b)[0]))
     if np.any(s * sol.y[:, 1] < -p.flange_clearance):
-        res.warnings.append("the trailing wheelset passes the inner flange clearance somewhere "
-                            "in the range (not modelled: only the lead wheelset is pinned)")
-    res.solver = {"model": o.model, "saturation": o.saturation, "law": case.creep.law,
-                  "max_iterations": int(max(free.iterations, sol.iterations)),
-                  "gravitational_stiffness": model.wr.gravity, "spin_creep": model.wr.spin,
-                  "centre_plate_breakaway": model.breakaway}
-    res.extra["truck_type"] = p.truck_type
+        warnings.append("the trailing wheelset passes the inner flange clearance somewhere "
+                        "in the range (not modelled: only the lead wheelset is pinned)")
+    solver = {"model": o.model, "saturation": o.saturation, "law": case.creep.law,
+              "max_iterations": int(max(free.iterations, sol.iterations)),
+              "gravitational_stiffness": model.wr.gravity, "spin_creep": model.wr.spin,
+              "centre_plate_breakaway": model.breakaway}
+    return _Run(p, offflange, curving, scalars, warnings, solver)
+
+
+#: per-case columns of ``curving_comparison``: (source table, column)
+COMPARE_COLUMNS = (("offflange", "y_lead_mm"), ("curving", "aoa_lead_mrad"),
+                   ("curving", "tread_wear_index_N"), ("curving", "flange_wear_index_N_rad"),
+                   ("offflange", "flange_clearance_mm"))
+#: scalars of a compared case copied as ``compare_<case>_<key>``
+COMPARE_SCALARS = ("offflange_curvature_deg", "aoa_lead_mrad", "flange_force_N",
+                   "flange_wear_index_N_rad")
+
+
+def _physics(case: Case) -> str:
+    """Everything of a case a curving solution depends on, except the curvatures (a compared
+    case equal to the comparing one in this is not solved twice)."""
+    d = case.model_dump(mode="json", exclude={"case", "expect", "output", "sweep"})
+    d["track"].pop("curvature_deg")
+    d["track"].pop("radius")
+    for k in ("compare", "curvature_min_deg", "curvature_max_deg", "n_curvatures"):
+        d["analysis"]["linear_curving"].pop(k)
+    return json.dumps([d, str(case.source_dir)], sort_keys=True)
+
+
+def _label(p: ModelParameters) -> str:
+    return f"{p.truck_type}: K_b {p.K_b:.3g} N·m/rad, K_s {p.K_s:.3g} N/m"
+
+
+def run(case: Case, ctx: RunContext) -> AnalysisResult:
+    o = case.analysis.linear_curving
+    D, R = curvature_grid(o.curvature_min_deg, o.curvature_max_deg, o.n_curvatures)
+    res = AnalysisResult("linear_curving", equations=list(EQUATIONS),
+                         citations=["narayanaswamy1998", "wickens1965", "vermeulen1964"])
+    ctx.log(f"linear curving: {o.model} model, {o.n_curvatures} curvatures")
+    own = _solve(case, D, R, case.track.R)
+    res.warnings.extend(own.warnings)
+    res.tables.append(Table("offflange", own.offflange))
+    res.tables.append(Table("curving", own.curving))
+    res.scalars.update(own.scalars)
+    res.solver = own.solver
+    res.extra["truck_type"] = own.p.truck_type
+    if o.compare:
+        _compare(case, ctx, own, D, R, res)
     return res
+
+
+def _compare(case: Case, ctx: RunContext, own: _Run, D: np.ndarray, R: np.ndarray,
+             res: AnalysisResult) -> None:
+    """Solve the compared cases on this case's curvatures: ``curving_comparison`` table,
+    ``compare_<case>_<key>`` scalars (at this case's track curvature)."""
+    runs: list[tuple[str, _Run]] = []
+    own_key = _physics(case)
+    own_used = False
+    for lc in compared_cases(case, case.analysis.linear_curving.compare, ctx.log,
+                             "linear curving"):
+        name = lc.case.case.name
+        if any(name == n for n, _ in runs):
+            raise CaseError([Fault(str(lc.path), "case.name", "two compared cases have the "
+                                   "same name (their comparison columns would collide)", name)])
+        if not own_used and _physics(lc.case) == own_key:
+            r, own_used = own, True  # this very case: reuse its solution
+        else:
+            r = _solve(lc.case, D, R, case.track.R)
+            res.warnings.extend(f"{name}: {w}" for w in r.warnings)
+        runs.append((name, r))
+        res.inputs += lc.sources
+        res.scalars.update(compare_scalars(name, r.scalars, COMPARE_SCALARS))
+    if not own_used:
+        runs.insert(0, (case.case.name, own))
+    cols: dict[str, np.ndarray] = {"curvature_deg": D}
+    for name, r in runs:
+        for table, col in COMPARE_COLUMNS:
+            cols[f"{name}_{col}"] = np.asarray(getattr(r, table)[col])
+    res.tables.append(Table("curving_comparison", cols))
+    res.extra["comparison"] = [
+        {"name": name, "label": _label(r.p), "lam": r.p.lam,
+         "offflange_curvature_deg": r.scalars["offflange_curvature_deg"]} for name, r in runs]
 
 
 def run_batch(cases: Sequence[Case]) -> list[dict[str, Scalar]]:
@@ -218,6 +311,55 @@ def plot(result: AnalysisResult, case: Case) -> list[Figure]:
     h2, l2 = ax2.get_legend_handles_labels()
     ax.legend(h1 + h2, l1 + l2, loc="upper left")
     figs.append(Figure("flange_wear_index", fig, "curving"))
+    if "comparison" in result.extra:
+        figs += _comparison_figures(result, case, plt)
+    return figs
+
+
+def _comparison_figures(result: AnalysisResult, case: Case, plt: Any) -> list[Figure]:
+    """Every compared truck on one figure (Figs 4.4, 4.5, 4.15-4.18), data curving_comparison."""
+    t = result.table("curving_comparison").columns
+    runs = result.extra["comparison"]
+    D = np.asarray(t["curvature_deg"])
+    lams = {r["lam"] for r in runs}
+    one_lam = len(lams) == 1
+    lam = f"λ = {next(iter(lams)):g}" if one_lam else "λ per truck"
+    # the thesis' figures of the four Table 4.1 designs at this conicity
+    thesis = {0.15: ("4.4", "4.5", "4.15", "4.16"), 0.25: (None, None, "4.17", "4.18")}.get(
+        round(next(iter(lams)), 6) if one_lam else None, (None,) * 4)
+    figs = []
+    quantities = (
+        ("lead_displacement", "y_lead_mm", "lead wheelset lateral displacement (mm)",
+         "lead wheelset lateral displacement, off flange"),
+        ("tread_wear", "tread_wear_index_N", "tread wear index N·|ξ| (N)",
+         "tread wear index, lead outer wheel"),
+        ("aoa", "aoa_lead_mrad", "lead wheelset angle of attack (mrad)",
+         "lead wheelset angle of attack"),
+        ("flange_wear", "flange_wear_index_N_rad", "flange wear index (N·rad)",
+         "flange wear index, lead outer wheel"),
+    )
+    for (key, col, ylabel, what), fig_no in zip(quantities, thesis, strict=True):
+        fig, ax = plt.subplots(figsize=(7.5, 5.2), constrained_layout=True)
+        for i, r in enumerate(runs):
+            label = r["label"] if one_lam else f"{r['label']}, λ {r['lam']:g}"
+            if key == "lead_displacement":
+                lim = r["offflange_curvature_deg"]
+                label += f" (off flange to {lim:.2f}°)" if lim is not None else " (no limit)"
+            ax.plot(D, t[f"{r['name']}_{col}"], "-o", ms=2.5, color=f"C{i}", label=label)
+        if key == "lead_displacement":
+            for c in sorted({float(t[f"{r['name']}_flange_clearance_mm"][0]) for r in runs}):
+                ax.axhline(c, color="k", ls="--", lw=0.9, label=f"flange clearance {c:g} mm")
+            top = max(float(np.max(t[f"{r['name']}_flange_clearance_mm"])) for r in runs)
+            ax.set_ylim(0.0, 2.0 * top)  # as Fig 4.4: the approach to the flange
+        ax.set_xlim(0.0, float(D[-1]))
+        ax.set_xlabel("curvature (degrees, 100 ft chord)")
+        ax.set_ylabel(ylabel)
+        ax.grid(alpha=0.3)
+        # Fig 4.4 lines leave the top right; the others rise from the bottom left
+        ax.legend(fontsize=8, loc="lower right" if key == "lead_displacement" else "upper left")
+        ref = f" (cf. thesis Fig {fig_no})" if fig_no else ""
+        ax.set_title(f"{case.case.name}: {what}, {lam}{ref}", fontsize=10)
+        figs.append(Figure(f"compare_{key}", fig, "curving_comparison"))
     return figs
 
 

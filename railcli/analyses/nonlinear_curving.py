@@ -17,6 +17,7 @@ from typing import Any
 import numpy as np
 
 from railcli.analyses.base import AnalysisResult, AnalysisSpec, Figure, RunContext, Scalar, Table
+from railcli.analyses.compare import compare_scalars, compared_cases
 from railcli.case.schema import Case, degree_of_curve_to_radius
 from railcli.curving.nonlinear import WHEELSETS, build_model, curving_table, solve_curving
 
@@ -126,21 +127,13 @@ def run(case: Case, ctx: RunContext) -> AnalysisResult:
     files = list(res["files"])
     extra: dict[str, Any] = {"result": res, "label": _label(case)}
     if opts.compare:
-        from railcli.case.loader import load_case
-
-        base = case_dir or Path.cwd()
         runs = [(case.case.name, case, res)]
-        for rel in opts.compare:
-            lc = load_case(base / rel)
-            if lc.case.case.name == case.case.name:
-                continue
-            ctx.log(f"nonlinear curving: comparing {lc.case.case.name}")
+        for lc in compared_cases(case, opts.compare, ctx.log, "nonlinear curving"):
             r = solve_case(lc.case, lc.path.parent, D)
             runs.append((lc.case.case.name, lc.case, r))
             files += [*lc.sources, *r["files"]]
-            for k, v in _scalars(r["columns"], opts.eval_curvature_deg).items():
-                if isinstance(v, float):
-                    scalars[f"compare_{lc.case.case.name}_{k}"] = v
+            scalars.update(compare_scalars(lc.case.case.name,
+                                           _scalars(r["columns"], opts.eval_curvature_deg)))
         comp: dict[str, list[Any]] = {k: [] for k in (
             "case", "truck_type", "K_b_N_m_rad", "kalker_fraction", "curvature_deg",
             "aoa_lead_mrad", "aoa_trail_mrad", "lateral_force_lead_high_N",

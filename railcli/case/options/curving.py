@@ -45,6 +45,12 @@ class LinearCurvingOptions(_CurvatureRange):
         3.884e6, gt=0, description="lateral primary stiffness per axlebox joining frame and "
         "wheelsets of R/UW trucks in the half car when [truck] K_py is not given, N/m (CHOSEN: "
         "Manchester benchmark vehicle); the rest of K_s is inter-axle k_s")
+    compare: list[str] = Field(
+        default_factory=list,
+        description="other case files (relative to this one) solved on this case's curvatures "
+        "and drawn on the same figures (Figs 4.4, 4.5, 4.15-4.18); their scalars are taken at "
+        "this case's [track] curvature",
+    )
 
 
 class NonlinearCurvingOptions(_CurvatureRange):
