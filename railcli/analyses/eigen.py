@@ -25,7 +25,7 @@ from railcli.stability.critical import (
     build_system,
     critical_speeds,
 )
-from railcli.stability.modes import label_mode, track_modes
+from railcli.stability.modes import label_from_diagonals, label_mode, track_modes
 
 if TYPE_CHECKING:  # pragma: no cover
     from railcli.case.schema import Case
@@ -214,11 +214,12 @@ def _critical_labels(sysm: LinearSystem, cr: CriticalSpeeds) -> list[str | None]
     parts = tuple(x[idx] for x in sysm.state_parts())
     A = assemble_state(parts, cr.critical_speed[idx][:, None], len(sysm.inertial))[:, 0]
     w, v = np.linalg.eig(A)
+    j = np.argmin(np.abs(w - cr.critical_eigenvalue[idx][:, None]), axis=1)
+    Md = np.diagonal(sysm.M[idx], axis1=-2, axis2=-1)
+    Kd = np.abs(np.diagonal(sysm.K[idx], axis1=-2, axis2=-1))
     for k, i in enumerate(idx):
-        j = int(np.argmin(np.abs(w[k] - cr.critical_eigenvalue[i])))
-        one = LinearSystem(sysm.dofs, sysm.M[i], sysm.C0[i], sysm.C1[i], sysm.C2[i], sysm.K[i],
-                           sysm.massless)
-        labels[i] = label_mode(one, _coordinates(one, v[k][:, j]), w[k][j])
+        labels[i] = label_from_diagonals(sysm.dofs, Md[k], Kd[k],
+                                         _coordinates(sysm, v[k][:, j[k]]), w[k][j[k]])
     return labels
 
 

@@ -9,6 +9,8 @@ Each mode is labelled by the bodies and coordinates that hold most of its energy
 
 from __future__ import annotations
 
+import functools
+from collections.abc import Sequence
 from dataclasses import dataclass, field
 
 import numpy as np
@@ -155,6 +157,19 @@ def label_mode(
     """
     M = np.diag(system.M[0] if system.M.ndim == 3 else system.M)
     K = np.abs(np.diag(system.K[0] if system.K.ndim == 3 else system.K))
+    return label_from_diagonals(system.dofs, M, K, shape, eigenvalue, hunting)
+
+
+@functools.lru_cache(maxsize=64)
+def _bodies(dofs: tuple[str, ...]) -> list[tuple[str, str]]:
+    return [_body(d) for d in dofs]
+
+
+def label_from_diagonals(
+    dofs: Sequence[str], M: np.ndarray, K: np.ndarray, shape: np.ndarray, eigenvalue: complex,
+    hunting: bool = True,
+) -> str:
+    """:func:`label_mode` from the diagonals of M and |K| (no system object: fast in batches)."""
     lam2 = abs(eigenvalue) ** 2
     q2 = np.abs(shape) ** 2
     e = np.where(M > 0, M * q2 * lam2, K * q2)
@@ -164,7 +179,7 @@ def label_mode(
     e = e / total
     oscill = abs(eigenvalue.imag) > 1e-6 * max(abs(eigenvalue), 1e-12)
     suffix = "" if oscill else " (real)"
-    bodies = [_body(d) for d in system.dofs]
+    bodies = _bodies(tuple(dofs))
     groups: dict[str, float] = {}
     for (body, _), ei in zip(bodies, e, strict=True):
         g = "car" if body == "c" else "damper" if body.startswith("d") else f"truck{_truck_of(body)}"
@@ -198,7 +213,7 @@ def label_mode(
             return f"trailing wheelset{' kinematic' if oscill else ''}{suffix}"
     phase = ""
     if both:
-        i1, i3 = system.dofs.index("y_w1"), system.dofs.index("y_w3")
+        i1, i3 = list(dofs).index("y_w1"), list(dofs).index("y_w3")
         dphi = np.angle(shape[i1] * np.conj(shape[i3]))
         phase = f" ({'in phase' if abs(dphi) < np.pi / 2 else 'anti-phase'})"
     if oscill and hunting:
