@@ -129,3 +129,22 @@ def test_saturation_vanishes_at_high_friction_and_bounds_forces():
     assert np.all(np.hypot(st.Fx, st.Fy) <= sat.wr.mu * st.N * (1 + 1e-9))
     assert float(offflange_curvature(sat)) != pytest.approx(float(offflange_curvature(lin)),
                                                             rel=1e-3)
+
+
+def test_trailing_wheelset_held_at_the_low_rail_flange():
+    """On a sharp curve the US truck's trailing axle reaches the low-rail flange: it is held at
+    −clearance, the flange pushes it outward, and eq 6.3 still balances with both flange forces."""
+    m = CurvingModel.build(params(*TRUCKS["US"]), model="halfcar")
+    kappa = 1.0 / degrees_to_radius(np.array([6.0, 12.0]))
+    free_trail = solve(m, kappa, 0.0, flange="auto")
+    c = m.p.flange_clearance
+    assert not free_trail.trail_on_flange[0] and free_trail.trail_on_flange[1]
+    assert free_trail.y[1, 1] == pytest.approx(-c)
+    assert free_trail.y[1, 0] == pytest.approx(c)
+    assert free_trail.trail_flange_force[1] > 0 > free_trail.flange_force[1]
+    assert free_trail.trail_flange_force[0] == 0.0
+    scale = (np.abs(free_trail.centre_plate_moment) + m.b * np.abs(free_trail.flange_force)
+             + m.b * np.abs(free_trail.trail_flange_force) + 1.0)
+    assert np.max(np.abs(moment_balance(m, free_trail)) / scale) < 1e-6
+    # without the trailing flange force the balance would fail by b·F_t
+    assert m.b * free_trail.trail_flange_force[1] > 1e3 * np.max(np.abs(moment_balance(m, free_trail)))

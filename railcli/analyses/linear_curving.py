@@ -102,6 +102,8 @@ def _solve(case: Case, D: np.ndarray, R: np.ndarray, R_eval: float | None) -> _R
         "psi_lead_mrad": 1e3 * s * sol.psi[:, 0], "psi_trail_mrad": 1e3 * s * sol.psi[:, 1],
         "aoa_lead_mrad": 1e3 * s * aoa[:, 0], "aoa_trail_mrad": 1e3 * s * aoa[:, 1],
         "flange_force_N": ff,
+        "trail_on_low_flange": sol.trail_on_flange.astype(int),
+        "trail_flange_force_N": s * sol.trail_flange_force,  # low-rail flange pushing outward
         "lateral_creep_force_lead_N": s * st.Fy[:, 0].sum(-1),
         "tread_wear_index_N": tread,
         "flange_wear_index_N_rad": fwi,
@@ -132,9 +134,10 @@ def _solve(case: Case, D: np.ndarray, R: np.ndarray, R_eval: float | None) -> _R
         scalars["flange_force_N"] = float(-s * one.flange_force)
         scalars["flange_wear_index_N_rad"] = float(
             flange_wear_index(-s * one.flange_force, one.aoa(b)[0]))
-    if np.any(s * sol.y[:, 1] < -p.flange_clearance):
-        warnings.append("the trailing wheelset passes the inner flange clearance somewhere "
-                        "in the range (not modelled: only the lead wheelset is pinned)")
+    if np.any(sol.trail_on_flange):
+        first = float(D[np.argmax(sol.trail_on_flange)])
+        warnings.append(f"the trailing wheelset reaches the low-rail flange from {first:.3g}° on "
+                        "(held at the flange clearance there, like the lead wheelset)")
     solver = {"model": o.model, "saturation": o.saturation, "law": case.creep.law,
               "max_iterations": int(max(free.iterations, sol.iterations)),
               "gravitational_stiffness": model.wr.gravity, "spin_creep": model.wr.spin,

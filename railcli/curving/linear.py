@@ -93,6 +93,9 @@ class CurvingSolution:
     phi_d: np.ndarray
     flange_force: np.ndarray  #: constraint force on the lead wheelset, N (signed, 0 when free)
     on_flange: np.ndarray  #: bool
+    #: constraint force of the low-rail flange on the trailing wheelset, N (0 when free)
+    trail_flange_force: np.ndarray
+    trail_on_flange: np.ndarray  #: bool
     wheels: WheelState
     centre_plate_moment: np.ndarray  #: secondary yaw moment on the frame, N·m (0 for the truck)
     iterations: int
@@ -111,21 +114,36 @@ class CurvingSolution:
         return self.psi + np.array([b, -b]) * self.kappa[..., None]
 
 
-def _solve_system(K, F, pin_value=None, pinned=None):
-    """Solve K X = F, with X[0] = pin_value and an extra force on row 0 where ``pinned``."""
-    if pinned is None or not np.any(pinned):
-        return np.linalg.solve(K, F[..., None])[..., 0], np.zeros(F.shape[:-1])
+def _solve_system(K, F, pins=()):
+    """Solve K X = F with some displacements prescribed: ``pins`` is a sequence of
+    (dof index, value, mask); where ``mask`` holds, X[dof] = value and the unknown on that
+    column becomes the constraint (flange) force acting on row ``dof``.  Returns X and the
+    constraint force of every pin (0 where its mask is False)."""
+    pins = [(i, v, m) for i, v, m in pins if np.any(m)]
+    if not pins:
+        return np.linalg.solve(K, F[..., None])[..., 0], [np.zeros(F.shape[:-1])]
     A = K.copy()
-    rhs = F - K[..., :, 0] * pin_value[..., None]
-    col = np.zeros(F.shape[-1])
-    col[0] = -1.0
-    A[..., :, 0] = np.where(pinned[..., None], col, K[..., :, 0])
-    rhs = np.where(pinned[..., None], rhs, F)
+    rhs = F.copy()
+    for i, value, mask in pins:
+        col = np.zeros(F.shape[-1])
+        col[i] = -1.0
+        rhs = np.where(mask[..., None], rhs - K[..., :, i] * value[..., None], rhs)
+        A[..., :, i] = np.where(mask[..., None], col, A[..., :, i])
     Z = np.linalg.solve(A, rhs[..., None])[..., 0]
-    Ff = np.where(pinned, Z[..., 0], 0.0)
     X = Z.copy()
-    X[..., 0] = np.where(pinned, pin_value, Z[..., 0])
-    return X, Ff
+    forces = []
+    for i, value, mask in pins:
+        forces.append(np.where(mask, Z[..., i], 0.0))
+        X[..., i] = np.where(mask, value, Z[..., i])
+    return X, forces
+
+
+def _pin_forces(pins, forces, shape):
+    """Constraint forces of the lead (dof 0) and trailing (dof 2) wheelsets."""
+    out = {0: np.zeros(shape), 2: np.zeros(shape)}
+    for (i, _, _), f in zip([p for p in pins if np.any(p[2])], forces, strict=False):
+        out[i] = f
+    return out[0], out[2]
 
 
 def solve(model: CurvingModel, kappa, phi_d=0.0, *, flange: Flange = "auto",
@@ -138,21 +156,29 @@ def solve(model: CurvingModel, kappa, phi_d=0.0, *, flange: Flange = "auto",
     kappa = np.broadcast_to(np.asarray(kappa, float), shape)
     phi_d = np.broadcast_to(np.asarray(phi_d, float), shape)
     clearance = model.p.flange_clearance
-    pin_value = np.sign(kappa) * clearance
+    pin_value = np.sign(kappa) * clearance  # lead wheelset: flange at the high rail
+    pin_trail = -pin_value  # trailing wheelset: flange at the low rail
     sec = unit_secants(shape)
     cp = np.ones(shape)
     use_cp = model.breakaway and sus.psi_t is not None and np.isfinite(sus.T_spsi)
     iterate = model.law is not None or use_cp
     pinned = np.zeros(shape, bool) if flange != "pinned" else np.ones(shape, bool)
+    trail = np.zeros(shape, bool)
     n_it = 0
     for n_it in range(1, model.max_iter + 1):  # noqa: B007
         K, F = assemble(sus, wr, b, kappa, phi_d, sec, cp if use_cp else None)
-        X, Ff = _solve_system(K, F, pin_value, pinned)
-        if flange == "auto":
-            over = np.sign(kappa) * X[..., 0] > clearance
-            newly = over & ~pinned
-            if np.any(newly):
+        pins = [(0, pin_value, pinned), (2, pin_trail, trail)]
+        X, forces = _solve_system(K, F, pins)
+        if flange != "free":
+            newly = False
+            if flange == "auto":
+                over = np.sign(kappa) * X[..., 0] > clearance
+                newly = np.any(over & ~pinned)
                 pinned = pinned | over
+            over_t = -np.sign(kappa) * X[..., 2] > clearance  # trailing axle on the low rail
+            newly = newly or np.any(over_t & ~trail)
+            trail = trail | over_t
+            if newly:
                 continue
         if not iterate:
             break
@@ -190,7 +216,9 @@ def solve(model: CurvingModel, kappa, phi_d=0.0, *, flange: Flange = "auto",
         Mcp = -(cp if use_cp else 1.0) * sus.K_spsi * (X[..., sus.psi_t] - sus.l_s * kappa)
     else:
         Mcp = np.zeros(shape)
+    Ff, Ft = _pin_forces(pins, forces, shape)
     return CurvingSolution(X=X, kappa=kappa, phi_d=phi_d, flange_force=Ff, on_flange=pinned,
+                           trail_flange_force=Ft, trail_on_flange=trail,
                            wheels=st, centre_plate_moment=Mcp, iterations=n_it, dofs=sus.dofs)
 
 
@@ -231,8 +259,9 @@ def offflange_curvature(model: CurvingModel, phi_d=0.0, *, tol: float = 1e-9,
 
 def moment_balance(model: CurvingModel, sol: CurvingSolution) -> np.ndarray:
     """Residual of the centre-plate moment balance, eq 6.3: M_cp + b (F_1 − F_2) + M_w1 + M_w2,
-    N·m, from the wheel forces at the solution (the flange force acts on the lead axle)."""
+    N·m, from the wheel forces at the solution, flange forces included."""
     b = model.b
     F, M = axle_forces(model.wr, sol.wheels, sol.y, sol.psi, b, sol.kappa, sol.phi_d)
     F1 = F[..., 0] + sol.flange_force
-    return sol.centre_plate_moment + b * (F1 - F[..., 1]) + M[..., 0] + M[..., 1]
+    F2 = F[..., 1] + sol.trail_flange_force
+    return sol.centre_plate_moment + b * (F1 - F2) + M[..., 0] + M[..., 1]
