@@ -47,7 +47,7 @@ def test_small_curvature_agrees_with_linear_model(rel):
         "y_lead": (cols["y_lead_mm"], ls.y[:, 0] * 1e3),
         "y_trail": (cols["y_trail_mm"], ls.y[:, 1] * 1e3),
         "aoa_lead": (cols["aoa_lead_mrad"], aoa[:, 0]),
-        "centre_plate": (cols["centre_plate_moment_Nm"], ls.centre_plate_moment),
+        "centre_plate": (cols["centre_plate_moment_N_m"], ls.centre_plate_moment),
     }
     for name, (nl, lin) in pairs.items():
         np.testing.assert_allclose(nl, lin, rtol=0.02, err_msg=name)
@@ -106,7 +106,7 @@ def test_secondary_yaw_breaks_away_at_the_centre_plate_torque():
     D = np.linspace(0.5, 12.0, 24)
     case, model, sol = _solve("designs/c_80_half.toml", D)
     cols, _ = curving_table(model, sol)
-    M = np.asarray(cols["centre_plate_moment_Nm"])
+    M = np.asarray(cols["centre_plate_moment_N_m"])
     T = case.vehicle.T_spsi
     assert np.all(np.abs(M) <= T * (1 + 1e-12))
     assert np.isclose(M[-1], T) and cols["yaw_breakaway"][-1]  # slipping on 12° (§6.2)

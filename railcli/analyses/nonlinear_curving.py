@@ -60,7 +60,7 @@ def _scalars(cols: dict[str, np.ndarray], D: float) -> dict[str, Scalar]:
     out: dict[str, Scalar] = {k: float(cols[k][i]) for k in SCALAR_KEYS}
     out["flange_contact_lead"] = bool(cols["flange_contact_lead_high"][i])
     out["flange_climb"] = bool(cols["flange_climb"][i])
-    out["centre_plate_moment_Nm"] = float(cols["centre_plate_moment_Nm"][i])
+    out["centre_plate_moment_N_m"] = float(cols["centre_plate_moment_N_m"][i])
     return out
 
 
@@ -72,7 +72,7 @@ def _attitude_table(res: dict[str, Any], D: float) -> Table:
     hand = model.hand
     hi, lo = (0, 1) if hand > 0 else (1, 0)
     rows: dict[str, list[Any]] = {k: [] for k in (
-        "body", "item", "x_m", "y_m", "force_x_N", "force_y_N", "moment_z_Nm")}
+        "body", "item", "x_m", "y_m", "force_x_N", "force_y_N", "moment_z_N_m")}
 
     def add(body: str, item: str, x: float, y: float, fx: float, fy: float, mz: float) -> None:
         for k, v in zip(rows, (body, item, x, y, fx, fy, mz), strict=True):
@@ -260,7 +260,7 @@ def _attitude_figure(result: AnalysisResult, case: Case, plt: Any) -> Figure:
         lx, ly = xw - p.a * np.sin(ang), exag * yw - p.a * np.cos(ang)
         pos[(f"wheelset_{ws}", "high")], pos[(f"wheelset_{ws}", "low")] = (hx, hy), (lx, ly)
         ax.plot([-hy, -ly], [hx, lx], "k-", lw=3)
-        prim = [at["moment_z_Nm"][k] for k in range(len(at["item"]))
+        prim = [at["moment_z_N_m"][k] for k in range(len(at["item"]))
                 if at["item"][k] == "primary" and at["body"][k] == f"wheelset_{ws}"][0]
         ax.text(0.0, xw - 0.25, f"{ws}: AOA {aoa * 1e3:.2f} mrad, y {yw * 1e3:.2f} mm\n"
                 f"primary yaw moment {prim / 1e3:.2f} kN·m", fontsize=8, ha="center",
@@ -277,7 +277,7 @@ def _attitude_figure(result: AnalysisResult, case: Case, plt: Any) -> Figure:
         ax.text(-y + (0.45 if side == "high" else -0.45) * -1, x + 0.12,
                 f"Fy {fy / 1e3:.1f} kN\nFx {fx / 1e3:.1f} kN", fontsize=7, color="tab:red",
                 ha="center")
-    cp = [at["moment_z_Nm"][k] for k in range(len(at["item"])) if at["item"][k] == "centre_plate"]
+    cp = [at["moment_z_N_m"][k] for k in range(len(at["item"])) if at["item"][k] == "centre_plate"]
     ax.text(0, 0, f"centre plate\n{cp[0]:.0f} N·m", ha="center", va="center", fontsize=8,
             bbox=dict(fc="w", ec="0.6"))
     ax.annotate("direction of travel", xy=(0.9, p.b + 0.9), xytext=(0.9, p.b + 0.3),

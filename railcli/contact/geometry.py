@@ -436,6 +436,10 @@ def contact_table(
     )
 
 
+#: contact tables by (profile files and their stamps, geometry, positions); small, FIFO
+_TABLE_CACHE: dict[tuple, tuple[ContactTable, tuple[Path, ...]]] = {}
+
+
 def resolve_profile_path(name: str, case_dir: Path) -> Path:
     p = Path(name)
     return p if p.is_absolute() else (case_dir / p).resolve()
@@ -461,19 +465,35 @@ def contact_table_from_case(
         paths.append(path)
         return read_profile(path, kind)  # type: ignore[arg-type]
 
-    wheel = load(wr.wheel_profile, "wheel")
-    rail = load(wr.rail_profile, "rail")
-    wheel_r = load(wr.wheel_profile_right, "wheel")
-    rail_r = load(wr.rail_profile_right, "rail")
     if y is None:
         o = case.analysis.contact_geometry
         n = int(round(o.y_max / o.y_step))
         y = np.arange(-n, n + 1) * o.y_step
+    y = np.asarray(y, float)
+    tol = getattr(case.analysis.contact_geometry, "two_point_tol", 1e-4)
+    names = (wr.wheel_profile, wr.rail_profile, wr.wheel_profile_right, wr.rail_profile_right)
+    files = [None if n is None else resolve_profile_path(n, Path(case_dir)) for n in names]
+    key = (
+        tuple(None if f is None else (str(f), f.stat().st_mtime_ns, f.stat().st_size)
+              for f in files),
+        wr.r0, wr.flange_back, wr.tape_offset, wr.track_gauge, wr.gauge_height,
+        wr.rail_inclination, wr.rail_inclined_in_file, tol, y.tobytes(),
+    )
+    if key in _TABLE_CACHE:  # sweeps and design comparisons reuse the same geometry
+        table, paths = _TABLE_CACHE[key]
+        return table, list(paths)
+    wheel = load(wr.wheel_profile, "wheel")
+    rail = load(wr.rail_profile, "rail")
+    wheel_r = load(wr.wheel_profile_right, "wheel")
+    rail_r = load(wr.rail_profile_right, "rail")
     table = contact_table(
         wheel, rail, r0=wr.r0, flange_back=wr.flange_back, tape_offset=wr.tape_offset,
         track_gauge=wr.track_gauge, gauge_height=wr.gauge_height,
         rail_inclination=wr.rail_inclination, rail_inclined_in_file=wr.rail_inclined_in_file,
         y=y, wheel_right=wheel_r, rail_right=rail_r,
-        two_point_tol=getattr(case.analysis.contact_geometry, "two_point_tol", 1e-4),
+        two_point_tol=tol,
     )
+    if len(_TABLE_CACHE) >= 32:
+        _TABLE_CACHE.pop(next(iter(_TABLE_CACHE)))
+    _TABLE_CACHE[key] = (table, tuple(paths))
     return table, paths

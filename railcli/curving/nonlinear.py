@@ -306,7 +306,7 @@ def curving_table(
     cols["lv_max"] = lv_max
     cols["nadal_limit"] = np.full(len(kap), nadal)
     cols["flange_climb"] = climb
-    cols["centre_plate_moment_Nm"] = bf.secondary_yaw * hand
+    cols["centre_plate_moment_N_m"] = bf.secondary_yaw * hand
     cols["yaw_breakaway"] = np.abs(bf.secondary_yaw) >= p.T_spsi * (1 - 1e-12)
     cols["balance_residual_rel"] = relative_balance(model, X, kap)
     raw = {"forces": bf}

@@ -11,12 +11,10 @@ from __future__ import annotations
 import dataclasses
 from collections.abc import Sequence
 from dataclasses import dataclass
-from pathlib import Path
 from typing import TYPE_CHECKING, Any
 
 import numpy as np
 
-from railcli.contact.geometry import resolve_profile_path
 from railcli.model.suspension import resolve_primary
 
 if TYPE_CHECKING:  # pragma: no cover
@@ -27,35 +25,13 @@ G_ACC = 9.81
 
 
 def linear_geometry_from_profiles(case: Case) -> LinearGeometry:
-    """λ, δ0, Δ, Γ fitted to the case's profiles (eqs 2.1-2.3), cached per geometry."""
-    wr = case.wheel_rail
-    names = (wr.wheel_profile, wr.rail_profile, wr.wheel_profile_right, wr.rail_profile_right)
-    files = tuple(
-        None if n is None else _stamp(resolve_profile_path(n, case.source_dir)) for n in names
-    )
-    key = (files, wr.r0, wr.flange_back, wr.tape_offset, wr.track_gauge, wr.gauge_height,
-           wr.rail_inclination, wr.rail_inclined_in_file, wr.fit_amplitude, case.vehicle.a)
-    return _linear_geometry(key, case)
+    """λ, δ0, Δ, Γ fitted to the case's profiles (eqs 2.1-2.3); the contact table is cached."""
+    from railcli.contact.conicity import linearize
+    from railcli.contact.geometry import contact_table_from_case
 
-
-def _stamp(path: Path) -> tuple[str, float, int]:
-    st = path.stat()
-    return (str(path), st.st_mtime, st.st_size)
-
-
-_GEOMETRY_CACHE: dict[tuple, LinearGeometry] = {}
-
-
-def _linear_geometry(key: tuple, case: Case) -> LinearGeometry:
-    if key not in _GEOMETRY_CACHE:
-        from railcli.contact.conicity import linearize
-        from railcli.contact.geometry import contact_table_from_case
-
-        amp = case.wheel_rail.fit_amplitude
-        y = np.linspace(-amp, amp, 61)
-        table, _ = contact_table_from_case(case, case.source_dir, y=y)
-        _GEOMETRY_CACHE[key] = linearize(table, amp, a=case.vehicle.a)
-    return _GEOMETRY_CACHE[key]
+    amp = case.wheel_rail.fit_amplitude
+    table, _ = contact_table_from_case(case, case.source_dir, y=np.linspace(-amp, amp, 61))
+    return linearize(table, amp, a=case.vehicle.a)
 
 
 @dataclass(frozen=True)
