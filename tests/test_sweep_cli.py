@@ -5,6 +5,7 @@ from __future__ import annotations
 import csv
 import functools
 import json
+from pathlib import Path
 
 import pytest
 import sweep_fake
@@ -90,3 +91,18 @@ def test_cli_resume(case, tmp_path) -> None:  # noqa: ANN001
     assert runner.invoke(_app(), args).exit_code == 0
     res = runner.invoke(_app(), [*args, "--resume"])
     assert res.exit_code == 0 and "0 evaluated, 5 resumed" in res.output
+
+
+def test_sweep_where_every_point_fails_exits_1(tmp_path: Path) -> None:
+    """Friction far too low for curving: every point is a solver error; the table is still
+    written, but the command says no point succeeded and exits 1."""
+    from railcli.cli import app as real_app
+
+    case = Path(__file__).resolve().parents[1] / "cases" / "designs" / "c_80_half.toml"
+    res = CliRunner().invoke(real_app, [
+        "sweep", str(case), "--grid", "creep.mu=0.01,0.02", "--set",
+        'case.analysis=["linear_curving"]', "--out", str(tmp_path), "-q"])
+    assert res.exit_code == 1, res.output
+    assert "no grid point succeeded" in res.output
+    csv = (tmp_path / "design_c_80_half_sweep" / "sweep.csv").read_text()
+    assert csv.count("solver_error") == 2

@@ -25,6 +25,7 @@ from rich.progress import (
 )
 from rich.text import Text
 
+from railcli.analyses.base import SolverError
 from railcli.sweep.study import SweepOutcome, plan_sweep, run_sweep
 
 
@@ -119,7 +120,7 @@ def sweep_command(
         for p in holder:
             p.stop()
     if not quiet:
-        summary = ", ".join(f"{n} {s}" for s, n in outcome.counts.items())
+        summary = summary_of(outcome)
         for w in outcome.warnings:
             console.print(f"[yellow]warning[/]: {w}", soft_wrap=True)
         typer.echo(
@@ -127,4 +128,12 @@ def sweep_command(
             f"{outcome.evaluated} evaluated, {outcome.resumed} resumed) in "
             f"{outcome.wall_time_s:.2f} s"
         )
+    if outcome.n_points and not outcome.counts.get("ok", 0):
+        # the table is written (statuses and messages), but no point produced a result
+        raise SolverError(f"no grid point succeeded ({summary_of(outcome)}); see "
+                          f"{outcome.directory / 'sweep.csv'} for each point's message")
     return outcome
+
+
+def summary_of(outcome: SweepOutcome) -> str:
+    return ", ".join(f"{n} {s}" for s, n in outcome.counts.items())
