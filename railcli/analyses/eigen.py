@@ -224,6 +224,17 @@ def _critical_labels(sysm: LinearSystem, cr: CriticalSpeeds) -> list[str | None]
 
 
 # ----------------------------------------------------------------------------------- plots
+def _modes_vs_speed(ax, V, values, show, kc, label) -> bool:  # noqa: ANN001
+    """Every shown mode in grey, the critical one (index ``kc``) highlighted; True if drawn."""
+    for j in show:
+        if j != kc:
+            ax.plot(V, values[:, j], color="0.65", lw=0.8)
+    if kc is None:
+        return False
+    ax.plot(V, values[:, kc], color="C3", lw=2.2, label=label)
+    return True
+
+
 def plot(result: AnalysisResult, case: Case) -> list[Figure]:
     import matplotlib
 
@@ -246,11 +257,7 @@ def plot(result: AnalysisResult, case: Case) -> list[Figure]:
 
     f1 = MplFigure(figsize=(8, 5.5), layout="constrained")
     ax = f1.add_subplot()
-    for j in show:
-        if j != kc:
-            ax.plot(V, zeta[:, j], color="0.65", lw=0.8)
-    if kc is not None:
-        ax.plot(V, zeta[:, kc], color="C3", lw=2.2, label=f"critical mode: {crit_label}")
+    _modes_vs_speed(ax, V, zeta, show, kc, f"critical mode: {crit_label}")
     ax.axhline(0, color="k", lw=0.8)
     ax.axhline(case.analysis.eigen.modal_damping_target, color="C0", lw=0.8, ls="--",
                label=f"{case.analysis.eigen.modal_damping_target:.0%} damping")
@@ -294,11 +301,7 @@ def plot(result: AnalysisResult, case: Case) -> list[Figure]:
 
     f3 = MplFigure(figsize=(8, 5.5), layout="constrained")
     ax = f3.add_subplot()
-    for j in show:
-        if j != kc:
-            ax.plot(V, freq[:, j], color="0.65", lw=0.8)
-    if kc is not None:
-        ax.plot(V, freq[:, kc], color="C3", lw=2.2, label=crit_label)
+    if _modes_vs_speed(ax, V, freq, show, kc, crit_label):
         ax.legend(loc="upper left", fontsize=8)
     if vc is not None:
         ax.axvline(vc, color="C3", ls=":", lw=1)

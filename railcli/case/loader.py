@@ -274,27 +274,24 @@ def load_case(path: str | Path, overrides: list[str] | tuple[str, ...] = ()) -> 
 
 
 def _check_files(case: Case, path: Path) -> None:
-    """Profile files named in the case must exist (relative to the case file)."""
-    faults = []
-    wr = case.wheel_rail
-    for key in ("wheel_profile", "wheel_profile_right", "rail_profile", "rail_profile_right"):
-        name = getattr(wr, key)
-        if name is None:
-            continue
-        file = (path.parent / name).resolve()
-        if not file.is_file():
-            faults.append(Fault(str(path), f"wheel_rail.{key}", f"profile file not found: {file}",
-                                name))
-            continue
-        from railcli.contact.profile import ProfileError, read_profile
+    """Every file the case names (PATH_KEYS) must exist and, for profiles, parse."""
+    from railcli.contact.profile import ProfileError, read_profile
 
-        try:
-            read_profile(file, "rail" if key.startswith("rail") else "wheel")
-        except ProfileError as exc:
-            faults.append(Fault(str(path), f"wheel_rail.{key}", f"bad profile file: {exc}", name))
+    faults = []
+    for table, keys in PATH_KEYS.items():
+        sect = getattr(case, table)
+        for key in keys:
+            name = getattr(sect, key)
+            if name is None:
+                continue
+            where = f"{table}.{key}"
+            file = (case.source_dir / name).resolve()
+            if not file.is_file():
+                faults.append(Fault(str(path), where, f"profile file not found: {file}", name))
+                continue
+            try:
+                read_profile(file, "rail" if key.startswith("rail") else "wheel")
+            except ProfileError as exc:
+                faults.append(Fault(str(path), where, f"bad profile file: {exc}", name))
     if faults:
         raise CaseError(faults)
-
-
-def case_dir(loaded: LoadedCase) -> Path:
-    return loaded.path.parent
